@@ -190,8 +190,11 @@ def _chunks(source: str | os.PathLike[str] | IO[bytes] | bytes) -> Iterator[tupl
         return
     with open(source, "rb") as f:
         total = os.fstat(f.fileno()).st_size
-        while chunk := f.read(_CHUNK):
-            yield chunk, total
+        # one buffer read into again and again: a fresh chunk each time would be
+        # new memory, whose first touch costs about as much as parsing it
+        buf = memoryview(bytearray(_CHUNK))
+        while n := f.readinto(buf):
+            yield buf[:n], total
 
 
 def read(

@@ -15,31 +15,72 @@
 
 #include <pthread.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "quatnav_vn.h"
 #include "vn_binding.h"
 
 /* Rows of 8-byte cells (doubles and 64-bit integers) in the layout of the
- * structured arrays quatnav.vn returns, grown with PyMem_Raw* (usable without
- * the GIL) and handed to numpy without a copy. */
+ * structured arrays quatnav.vn returns, handed to numpy without a copy. Small
+ * ones grow with PyMem_Raw* (usable without the GIL). On Linux, from
+ * MAPPED_ROWS bytes on, they get a mapping of their own, which mremap grows
+ * without moving a byte (glibc's realloc copies: once a large buffer has been
+ * freed it keeps buffers up to 32 MB in the heap), and which is asked for
+ * transparent huge pages as numpy asks for its arrays of 4 MB and more
+ * (numpy/_core/src/multiarray/alloc.c): fresh pages then fault in 2 MB at a
+ * time instead of 4 kB, and first writes to the rows are a large part of a
+ * parse. */
 typedef struct {
     unsigned char *p;
     size_t n, cap; /* bytes */
+    int mapped;    /* p is a mapping of cap bytes */
 } rows;
+
+#if defined(__linux__) && defined(MREMAP_MAYMOVE)
+#define MAPPED_ROWS (4u << 20)
+#endif
+
+/* r->p with room for cap bytes (cap > r->cap); 0 when out of memory */
+static int grow(rows *r, size_t cap)
+{
+    unsigned char *p;
+#ifdef MAPPED_ROWS
+    if (cap >= MAPPED_ROWS) {
+        p = r->mapped ? mremap(r->p, r->cap, cap, MREMAP_MAYMOVE)
+                      : mmap(NULL, cap, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (p == MAP_FAILED)
+            return 0;
+        (void)madvise(p, cap, MADV_HUGEPAGE); /* a hint: without it the rows work the same */
+        if (!r->mapped) {
+            memcpy(p, r->p, r->n);
+            PyMem_RawFree(r->p);
+        }
+        r->p = p;
+        r->cap = cap;
+        r->mapped = 1;
+        return 1;
+    }
+#endif
+    p = PyMem_RawRealloc(r->p, cap);
+    if (p == NULL)
+        return 0;
+    r->p = p;
+    r->cap = cap;
+    return 1;
+}
 
 static int put(rows *r, const void *cells, size_t k)
 {
     const size_t bytes = 8 * k;
     if (r->n + bytes > r->cap) {
         size_t cap = r->cap ? 2 * r->cap : 1 << 16;
-        unsigned char *p;
         while (cap < r->n + bytes)
             cap *= 2;
-        p = PyMem_RawRealloc(r->p, cap);
-        if (p == NULL)
+        if (!grow(r, cap))
             return 0;
-        r->p = p;
-        r->cap = cap;
     }
     memcpy(r->p + r->n, cells, bytes);
     r->n += bytes;
@@ -51,28 +92,66 @@ static int put_int(rows *r, long long v)
     return put(r, &v, 1);
 }
 
+static void free_rows(rows *r)
+{
+#ifdef MAPPED_ROWS
+    if (r->mapped) {
+        munmap(r->p, r->cap);
+        return;
+    }
+#endif
+    PyMem_RawFree(r->p);
+}
+
+/* the bytes a numpy array was handed, freed with it */
 static void free_capsule(PyObject *capsule)
 {
-    PyMem_RawFree(PyCapsule_GetPointer(capsule, NULL));
+    rows *r = PyCapsule_GetPointer(capsule, NULL);
+    free_rows(r);
+    PyMem_RawFree(r);
+}
+
+/* r's bytes cut to size: 0 when out of memory (r is kept) */
+static int fit(rows *r)
+{
+    unsigned char *p;
+#ifdef MAPPED_ROWS
+    if (r->mapped) { /* shrinks in place: the pages past the end go back */
+        const size_t page = (size_t)sysconf(_SC_PAGESIZE);
+        const size_t keep = r->n ? (r->n + page - 1) / page * page : page;
+        if (keep < r->cap && mremap(r->p, r->cap, keep, 0) != MAP_FAILED)
+            r->cap = keep;
+        return 1;
+    }
+#endif
+    p = PyMem_RawRealloc(r->p, r->n ? r->n : 1);
+    if (p == NULL)
+        return 0;
+    r->p = p;
+    r->cap = r->n;
+    return 1;
 }
 
 /* r's bytes as a uint8 array that owns them (r is left empty) */
 static PyObject *take_rows(rows *r)
 {
     npy_intp dims[1];
-    unsigned char *p = PyMem_RawRealloc(r->p, r->n ? r->n : 1); /* to size */
+    rows *owned = PyMem_RawMalloc(sizeof *owned);
     PyObject *a, *capsule;
-    if (p == NULL)
+    if (owned == NULL || !fit(r)) {
+        PyMem_RawFree(owned);
         return PyErr_NoMemory();
-    r->p = NULL;
-    dims[0] = (npy_intp)r->n;
-    r->n = r->cap = 0;
-    capsule = PyCapsule_New(p, NULL, free_capsule);
+    }
+    *owned = *r;
+    memset(r, 0, sizeof *r);
+    capsule = PyCapsule_New(owned, NULL, free_capsule);
     if (capsule == NULL) {
-        PyMem_RawFree(p);
+        free_rows(owned);
+        PyMem_RawFree(owned);
         return NULL;
     }
-    a = PyArray_SimpleNewFromData(1, dims, NPY_UINT8, p);
+    dims[0] = (npy_intp)owned->n;
+    a = PyArray_SimpleNewFromData(1, dims, NPY_UINT8, owned->p);
     if (a == NULL || PyArray_SetBaseObject((PyArrayObject *)a, capsule) < 0) {
         Py_XDECREF(a);
         Py_DECREF(capsule);
@@ -220,10 +299,10 @@ static void free_collected(collected *c)
 {
     size_t g;
     for (g = 0; g < N_KINDS; g++)
-        PyMem_RawFree(c->groups[g].rows.p);
+        free_rows(&c->groups[g].rows);
     for (g = 0; g < N_LAYOUTS; g++)
-        PyMem_RawFree(c->layouts[g].rows.p);
-    PyMem_RawFree(c->rejected.p);
+        free_rows(&c->layouts[g].rows);
+    free_rows(&c->rejected);
     PyMem_RawFree(c);
 }
 
