@@ -57,7 +57,7 @@ $(BUILD)/test_vn: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_H
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
 
 # the same tests on AVX2 where the CPU has AVX-512 too (QN_NO_AVX512) and on the portable
-# loops alone (QN_NO_SIMD); then the vector functions' accuracy
+# loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the vector functions' accuracy
 $(BUILD)/test_attitude_avx2: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
@@ -65,6 +65,10 @@ $(BUILD)/test_attitude_avx2: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(C
 $(BUILD)/test_attitude_scalar: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
+
+$(BUILD)/test_vn_portable: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
 
 $(BUILD)/test_simd: c/tests/test_simd.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
@@ -85,14 +89,15 @@ test-neon:
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
 test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitude_scalar \
-        $(BUILD)/test_simd $(BUILD)/test_vn test-neon
+        $(BUILD)/test_simd $(BUILD)/test_vn $(BUILD)/test_vn_portable test-neon
 	$(BUILD)/test_attitude tests/reference/data
 	$(BUILD)/test_attitude_avx2 tests/reference/data | tail -1
 	$(BUILD)/test_attitude_scalar tests/reference/data | tail -1
 	$(BUILD)/test_simd tests/reference/data
-	@if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then $(BUILD)/test_vn "$(QUATNAV_VECTORNAV_DATA)"; \
+	@if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then $(BUILD)/test_vn "$(QUATNAV_VECTORNAV_DATA)" && \
+	$(BUILD)/test_vn_portable "$(QUATNAV_VECTORNAV_DATA)" | tail -1; \
 	else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-100 capture tests skipped"; \
-	$(BUILD)/test_vn; fi
+	$(BUILD)/test_vn && $(BUILD)/test_vn_portable | tail -1; fi
 
 # libFuzzer on the stream parser under ASan+UBSan, from the committed corpus (c/fuzz/corpus);
 # needs clang (Debian package clang), which .ci/run installs. FUZZ_SECONDS=600 for a longer run.

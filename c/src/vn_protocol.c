@@ -274,6 +274,46 @@ static const message_spec *find_register(unsigned long reg)
     return 0;
 }
 
+static int line_byte(unsigned char c)
+{
+    return c >= ' ' && c <= '~' && c != '$';
+}
+
+#if defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QN_NO_SIMD)
+#include <emmintrin.h>
+#define SCAN_16 1
+
+/* scan_line's loop 16 bytes at a time with SSE2 (every x86-64 has it): from
+ * text[1], the index of the first byte that cannot be in the line or '*' (or
+ * where fewer than 16 bytes are left), with *acc the XOR of the bytes before it
+ * in 8-byte lanes, as the loop of special_bytes leaves it */
+static size_t scan_16(const unsigned char *text, size_t n, unsigned long long *acc)
+{
+    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m128i x = _mm_setzero_si128();
+    unsigned long long lo, hi;
+    size_t i = 1;
+    for (; i + 16 <= n; i += 16) {
+        const __m128i v = _mm_loadu_si128((const __m128i *)(const void *)(text + i));
+        /* a signed compare: control bytes and those above 0x7F are below ' ' */
+        const __m128i special = _mm_or_si128(
+            _mm_or_si128(_mm_cmplt_epi8(v, _mm_set1_epi8(' ')), _mm_cmpeq_epi8(v, _mm_set1_epi8(0x7F))),
+            _mm_or_si128(_mm_cmpeq_epi8(v, _mm_set1_epi8('$')), _mm_cmpeq_epi8(v, _mm_set1_epi8('*'))));
+        const int bits = _mm_movemask_epi8(special);
+        if (bits != 0) { /* the bytes before the first special one */
+            const int j = __builtin_ctz((unsigned)bits);
+            x = _mm_xor_si128(x, _mm_and_si128(v, _mm_cmplt_epi8(lane, _mm_set1_epi8((char)j))));
+            i += (size_t)j;
+            break;
+        }
+        x = _mm_xor_si128(x, v);
+    }
+    memcpy(&lo, &x, 8);
+    memcpy(&hi, (const unsigned char *)&x + 8, 8);
+    *acc = lo ^ hi;
+    return i;
+}
+#else
 /* 8 bytes at a time (SWAR, portable C99: memcpy into an integer, so the byte
  * order does not matter): bit 7 of byte j of the result is set when byte j of
  * w is a control byte, above '~', '$' or '*'. Each test adds to bytes below
@@ -285,27 +325,28 @@ static unsigned long long special_bytes(unsigned long long w)
             ~((v ^ BYTES('*')) + BYTES(0x7F))) &
            BYTES(0x80);
 }
-
-static int line_byte(unsigned char c)
-{
-    return c >= ' ' && c <= '~' && c != '$';
-}
+#endif
 
 /* How far a line from text[0] == '$' can go in text[0..n): the index of the
  * first byte that cannot be in it (a control byte, a byte above '~' or another
  * '$'), or n. *star is the first '*' before that (or that index), and *x the
  * XOR of the bytes text[1..star). The line is read once for its end and its
- * checksum, mostly 8 bytes at a time. */
+ * checksum, mostly 16 (SSE2) or 8 bytes at a time. */
 static size_t scan_line(const unsigned char *text, size_t n, size_t *star, unsigned *x)
 {
-    unsigned long long acc = 0, w;
+    unsigned long long acc = 0;
     size_t i = 1;
+#ifdef SCAN_16
+    i = scan_16(text, n, &acc);
+#else
+    unsigned long long w;
     for (; i + 8 <= n; i += 8) {
         memcpy(&w, text + i, 8);
         if (special_bytes(w))
             break;
         acc ^= w;
     }
+#endif
     for (; i < n && line_byte(text[i]) && text[i] != '*'; i++)
         acc ^= text[i];
     *star = i;
