@@ -365,9 +365,9 @@ static qn_vn_status parse_line(const char *text, size_t n, size_t star, unsigned
 {
     const message_spec *spec;
     const char *p, *q, *const end = text + star;
-    size_t i, field;
-    unsigned long given, reg = 0;
-    int is_register, trailers = 0; /* 1: S seen, 2: T seen */
+    size_t i;
+    unsigned long given, h, reg = 0;
+    int is_register, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
     if (n < 7 || text[0] != '$' || text[1] != 'V' || text[2] != 'N' || star == n)
         return QN_VN_MALFORMED;
     /* the checksum: 2 hex digits (XOR), 4 (CRC-16) or XX (off) */
@@ -395,48 +395,53 @@ static qn_vn_status parse_line(const char *text, size_t n, size_t star, unsigned
     if (!is_register && spec == 0)
         return QN_VN_UNKNOWN;
     /* the fields, split on commas (their widths differ between firmware versions) */
-    msg->n = 0;
-    msg->reg = 0;
-    field = 0;
-    for (p = text + i + 1;; p = q + 1) {
+    p = text + i + 1;
+    if (is_register) {
         double v;
-        unsigned long h;
-        if (is_register && field == 0) {
-            q = field_end(p, end);
-            if (!parse_decimal(p, (size_t)(q - p), &v) || v < 0 || v > 255 || v != (int)v)
-                return QN_VN_MALFORMED;
-            reg = (unsigned long)v;
-            spec = find_register(reg);
-            if (spec == 0)
-                return QN_VN_UNKNOWN;
-        } else if (msg->n == spec->fields) {
-            /* optional trailers (register 30): ",S" + 4 hex digits of status,
-             * then ",T" + a decimal count; covered by the checksum, not reported */
-            const size_t len = (size_t)((q = field_end(p, end)) - p);
-            if (trailers == 0 && len == 5 && p[0] == 'S' && parse_hex(p + 1, 4, &h))
-                trailers = 1;
-            else if (trailers < 2 && len >= 2 && p[0] == 'T' && p[1] != '+' && p[1] != '-' &&
-                     parse_decimal(p + 1, len - 1, &v))
-                trailers = 2;
-            else
-                return QN_VN_MALFORMED;
-        } else if (spec->type == QN_VN_INS && msg->n == INS_STATUS_FIELD) {
+        q = field_end(p, end);
+        if (!parse_decimal(p, (size_t)(q - p), &v) || v < 0 || v > 255 || v != (int)v)
+            return QN_VN_MALFORMED;
+        reg = (unsigned long)v;
+        spec = find_register(reg);
+        if (spec == 0)
+            return QN_VN_UNKNOWN;
+        if (q == end)
+            return QN_VN_MALFORMED;
+        p = q + 1;
+    }
+    hex_field = spec->type == QN_VN_INS ? INS_STATUS_FIELD : -1;
+    for (k = 0;; p = q + 1) {
+        if (k == hex_field) {
             q = field_end(p, end);
             if (!parse_hex(p, (size_t)(q - p), &h))
                 return QN_VN_MALFORMED;
-            msg->v[msg->n++] = (double)h;
+            msg->v[k] = (double)h;
         } else {
-            q = parse_number(p, end, &v);
+            q = parse_number(p, end, &msg->v[k]);
             if (q == 0 || (q != end && *q != ','))
                 return QN_VN_MALFORMED;
-            msg->v[msg->n++] = v;
         }
-        field++;
-        if (q == end)
+        if (++k == spec->fields)
             break;
+        if (q == end)
+            return QN_VN_MALFORMED; /* too few values */
     }
-    if (msg->n != spec->fields)
-        return QN_VN_MALFORMED;
+    /* optional trailers (register 30): ",S" + 4 hex digits of status, then ",T" +
+     * a decimal count; covered by the checksum, not reported */
+    while (q != end) {
+        double v;
+        size_t len;
+        p = q + 1;
+        len = (size_t)((q = field_end(p, end)) - p);
+        if (trailers == 0 && len == 5 && p[0] == 'S' && parse_hex(p + 1, 4, &h))
+            trailers = 1;
+        else if (trailers < 2 && len >= 2 && p[0] == 'T' && p[1] != '+' && p[1] != '-' &&
+                 parse_decimal(p + 1, len - 1, &v))
+            trailers = 2;
+        else
+            return QN_VN_MALFORMED;
+    }
+    msg->n = spec->fields;
     msg->type = spec->type;
     msg->reg = (int)reg;
     return QN_VN_OK;

@@ -72,24 +72,42 @@ static int grow(rows *r, size_t cap)
     return 1;
 }
 
+/* room in r for `bytes` more (its capacity doubled as often as needed); 0
+ * when out of memory */
+static int room(rows *r, size_t bytes)
+{
+    size_t cap = r->cap ? 2 * r->cap : 1 << 16;
+    if (r->n + bytes <= r->cap)
+        return 1;
+    while (cap < r->n + bytes)
+        cap *= 2;
+    return grow(r, cap);
+}
+
 static int put(rows *r, const void *cells, size_t k)
 {
-    const size_t bytes = 8 * k;
-    if (r->n + bytes > r->cap) {
-        size_t cap = r->cap ? 2 * r->cap : 1 << 16;
-        while (cap < r->n + bytes)
-            cap *= 2;
-        if (!grow(r, cap))
-            return 0;
-    }
-    memcpy(r->p + r->n, cells, bytes);
-    r->n += bytes;
+    if (!room(r, 8 * k))
+        return 0;
+    memcpy(r->p + r->n, cells, 8 * k);
+    r->n += 8 * k;
     return 1;
 }
 
 static int put_int(rows *r, long long v)
 {
     return put(r, &v, 1);
+}
+
+/* a row of an ASCII record: its k values, then the event's offset and line */
+static int put_row(rows *r, const double *values, size_t k, const qn_vn_event *ev)
+{
+    const long long at[2] = {(long long)ev->offset, (long long)ev->line};
+    if (!room(r, 8 * (k + 2)))
+        return 0;
+    memcpy(r->p + r->n, values, 8 * k);
+    memcpy(r->p + r->n + 8 * k, at, 16);
+    r->n += 8 * (k + 2);
+    return 1;
 }
 
 static void free_rows(rows *r)
@@ -291,8 +309,7 @@ static int collect(const qn_vn_event *ev, void *ctx)
         G->reg = ev->ascii.reg;
         c->ngroups++;
     }
-    return put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) &&
-           put_int(&G->rows, (long long)ev->offset) && put_int(&G->rows, (long long)ev->line);
+    return put_row(&G->rows, ev->ascii.v, (size_t)ev->ascii.n, ev);
 }
 
 static void free_collected(collected *c)
