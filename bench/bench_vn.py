@@ -35,7 +35,9 @@ def main() -> None:
     print(
         f"ASCII $VNYMR, {mb:.0f} MB: quatnav {mb / t_one:6.0f} MB/s on 1 thread "
         f"({t_pandas / t_one:.1f}x pandas), {mb / t_ours:6.0f} MB/s on {threads} "
-        f"({t_pandas / t_ours:.1f}x); pandas.read_csv {mb / t_pandas:6.0f} MB/s"
+        f"({t_pandas / t_ours:.1f}x); pandas.read_csv {mb / t_pandas:6.0f} MB/s\n"
+        f"  targets: >= 100 MB/s ({mb / t_ours:.0f}), >= 3x pandas.read_csv "
+        f"({t_pandas / t_ours:.1f}x with the default threads)"
     )
     bin_log = simulate.binary_recording(600, 100) * 8
     mb = len(bin_log) / 1e6

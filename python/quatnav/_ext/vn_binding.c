@@ -365,32 +365,71 @@ static PyObject *collected_dict(collected *c)
  *
  * The events from a byte on depend only on the bytes from there (the stream
  * parser's events do not depend on how the bytes arrive), so a chunk is cut
- * into pieces at bytes where a fresh parser accepts a record, each piece is
- * parsed by a fresh parser on a thread of its own, and the pieces are
- * stitched in order: the parser of all before a piece goes on into it until
- * one of its events ends exactly where the piece begins. Then the piece's
- * events are the ones a single parser gives (their lines shifted by the lines
- * before it) and its parser takes over; if instead an event spans the cut (a
- * record the cut fell into), the rest of the piece is parsed again, in order.
- * Either way the result is one thread's, exactly. */
+ * into pieces at bytes where a fresh parser accepts a record. The calling
+ * thread parses pieces from the front, in order, straight into the result;
+ * the other threads take pieces from the back, each parsed by a fresh parser
+ * into rows of its own, until the two ends meet: so the work divides itself
+ * whatever each thread's speed (the caller's is lower: its rows are fresh
+ * pages), and a thread held up by other work on the machine just takes fewer.
+ * Then the pieces from the back are stitched in order: the parser of all
+ * before a piece goes on into it until one of its events ends exactly where
+ * the piece begins. Then the piece's events are the ones a single parser gives
+ * (their lines shifted by the lines before it) and its parser takes over; if
+ * instead an event spans the cut (a record the cut fell into), the rest of the
+ * piece is parsed again, in order. Either way the result is one thread's,
+ * exactly. */
 
 #define MAX_THREADS 64
-#define MIN_PIECE (1u << 20) /* bytes: below this a thread costs more than it saves */
-#define CUT_SEARCH 65536     /* bytes searched for a cut */
+#define PIECE (1u << 19) /* bytes: small enough to share out evenly, large to stitch rarely */
+#define MAX_PIECES 64
+#define CUT_SEARCH 65536 /* bytes searched for a cut */
 
 typedef struct {
     const unsigned char *data;
     size_t n;
     qn_vn_stream st;
     collected *c;
-    int started, ok;
-    pthread_t thread;
+    int ok;
 } piece;
 
-static void *parse_piece(void *arg)
+/* the pieces of a chunk not taken yet, [front, back) */
+typedef struct {
+    piece *pieces;
+    collected **spare; /* the pieces' rows, allocated on first use and kept (warm pages) */
+    int front, back;
+    pthread_mutex_t lock;
+} queue;
+
+/* the next piece from the back (-1 when none is left) */
+static int take_back(queue *q)
 {
-    piece *p = arg;
-    p->ok = run_stream(&p->st, p->data, p->n, 0, collect, p->c);
+    int k;
+    pthread_mutex_lock(&q->lock);
+    k = q->back > q->front ? --q->back : -1;
+    pthread_mutex_unlock(&q->lock);
+    return k;
+}
+
+static int take_front(queue *q)
+{
+    int k;
+    pthread_mutex_lock(&q->lock);
+    k = q->front < q->back ? q->front++ : -1;
+    pthread_mutex_unlock(&q->lock);
+    return k;
+}
+
+static void *parse_from_back(void *arg)
+{
+    queue *q = arg;
+    int k;
+    while ((k = take_back(q)) >= 0) {
+        piece *p = &q->pieces[k];
+        if (q->spare[k] == NULL)
+            q->spare[k] = PyMem_RawCalloc(1, sizeof *q->spare[k]);
+        p->c = q->spare[k];
+        p->ok = p->c != NULL && run_stream(&p->st, p->data, p->n, 0, collect, p->c);
+    }
     return NULL;
 }
 
@@ -537,52 +576,62 @@ static void empty_collected(collected *c)
 }
 
 /* run_stream(st, data, n, 0, collect, c) on up to `threads` threads; the
- * pieces collect into spare[1..], allocated on first use and kept */
+ * pieces from the back collect into spare[k] */
 static int run_parallel(qn_vn_stream *st, collected *c, collected **spare, const unsigned char *data,
                         size_t n, int threads)
 {
     piece *pieces;
-    size_t starts[MAX_THREADS + 1], pos;
+    pthread_t workers[MAX_THREADS];
+    queue q;
+    size_t starts[MAX_PIECES + 1], pos, want = n / PIECE;
     const unsigned long long base = st->offset + (st->end - st->start); /* of data[0] */
-    int np = 1, k, ok;
+    int np = 1, k, ok = 1, started = 0;
     if (threads > MAX_THREADS)
         threads = MAX_THREADS;
-    if ((size_t)threads > n / MIN_PIECE)
-        threads = (int)(n / MIN_PIECE);
-    if (threads < 2)
+    if (want > MAX_PIECES)
+        want = MAX_PIECES;
+    if (threads < 2 || want < 2)
         return run_stream(st, data, n, 0, collect, c);
     starts[0] = 0;
-    for (k = 1; k < threads; k++) {
-        const size_t from = (size_t)k * (n / (size_t)threads);
+    for (k = 1; k < (int)want; k++) {
+        const size_t from = (size_t)k * (n / want);
         const size_t at = cut_at(data, n, from, from + CUT_SEARCH < n ? from + CUT_SEARCH : n,
                                  st->flags);
         if (at > starts[np - 1])
             starts[np++] = at;
     }
     starts[np] = n;
-    pieces = PyMem_RawCalloc((size_t)np, sizeof *pieces);
+    pieces = PyMem_RawCalloc((size_t)np, sizeof *pieces); /* (a parser is 1 kB and more) */
     if (pieces == NULL)
         return 0;
-    for (k = 1; k < np; k++) { /* a piece whose thread does not start is parsed in order */
+    for (k = 0; k < np; k++) {
         piece *p = &pieces[k];
         p->data = data + starts[k];
         p->n = starts[k + 1] - starts[k];
         qn_vn_stream_init(&p->st, st->flags);
         p->st.offset = base + starts[k];
-        if (spare[k] == NULL)
-            spare[k] = PyMem_RawCalloc(1, sizeof *spare[k]);
-        p->c = spare[k];
-        p->started = p->c != NULL && pthread_create(&p->thread, NULL, parse_piece, p) == 0;
     }
-    ok = run_stream(st, data, starts[1], 0, collect, c);
-    for (k = 1; k < np; k++)
-        if (pieces[k].started)
-            pthread_join(pieces[k].thread, NULL);
-    for (k = 1; k < np && ok; k++) {
+    q.pieces = pieces;
+    q.spare = spare;
+    q.front = 0;
+    q.back = np;
+    if (pthread_mutex_init(&q.lock, NULL) != 0) {
+        PyMem_RawFree(pieces);
+        return run_stream(st, data, n, 0, collect, c);
+    }
+    for (; started < threads - 1; started++)
+        if (pthread_create(&workers[started], NULL, parse_from_back, &q) != 0)
+            break; /* fewer threads: the others take more pieces */
+    while (ok && (k = take_front(&q)) >= 0)
+        ok = run_stream(st, pieces[k].data, pieces[k].n, 0, collect, c);
+    for (k = 0; k < started; k++)
+        pthread_join(workers[k], NULL);
+    pthread_mutex_destroy(&q.lock);
+    for (k = q.front; k < np && ok; k++) { /* the pieces from the back, stitched in order */
         piece *p = &pieces[k];
         int r = 0;
         pos = starts[k];
-        if (p->started && p->ok && mergeable(c, p->c))
+        if (p->ok && mergeable(c, p->c))
             r = reach(st, c, data, &pos, starts[k + 1], base + starts[k]);
         if (r == 1) {
             const unsigned long lines = st->line - 1; /* before the piece */
@@ -593,7 +642,7 @@ static int run_parallel(qn_vn_stream *st, collected *c, collected **spare, const
             ok = r == 0 && run_stream(st, data + pos, starts[k + 1] - pos, 0, collect, c);
         }
     }
-    for (k = 1; k < np; k++)
+    for (k = 0; k < np; k++)
         if (pieces[k].c != NULL)
             empty_collected(pieces[k].c);
     PyMem_RawFree(pieces);
@@ -607,7 +656,7 @@ typedef struct {
     PyObject_HEAD
     qn_vn_stream *st;
     collected *c;
-    collected *spare[MAX_THREADS]; /* the threads' own rows, reused chunk after chunk */
+    collected *spare[MAX_PIECES]; /* the pieces' own rows, reused chunk after chunk */
     int threads;
     int busy; /* feed() runs without the GIL: a second thread must not enter */
 } VnReader;
@@ -648,7 +697,7 @@ static void VnReader_dealloc(VnReader *self)
     PyMem_RawFree(self->st);
     if (self->c != NULL)
         free_collected(self->c);
-    for (k = 0; k < MAX_THREADS; k++)
+    for (k = 0; k < MAX_PIECES; k++)
         if (self->spare[k] != NULL)
             free_collected(self->spare[k]);
     tp_free(self);
