@@ -400,21 +400,12 @@ typedef struct {
     pthread_mutex_t lock;
 } queue;
 
-/* the next piece from the back (-1 when none is left) */
-static int take_back(queue *q)
+/* the next piece from the back or the front (-1 when none is left) */
+static int take(queue *q, int from_back)
 {
     int k;
     pthread_mutex_lock(&q->lock);
-    k = q->back > q->front ? --q->back : -1;
-    pthread_mutex_unlock(&q->lock);
-    return k;
-}
-
-static int take_front(queue *q)
-{
-    int k;
-    pthread_mutex_lock(&q->lock);
-    k = q->front < q->back ? q->front++ : -1;
+    k = q->front == q->back ? -1 : from_back ? --q->back : q->front++;
     pthread_mutex_unlock(&q->lock);
     return k;
 }
@@ -423,7 +414,7 @@ static void *parse_from_back(void *arg)
 {
     queue *q = arg;
     int k;
-    while ((k = take_back(q)) >= 0) {
+    while ((k = take(q, 1)) >= 0) {
         piece *p = &q->pieces[k];
         if (q->spare[k] == NULL)
             q->spare[k] = PyMem_RawCalloc(1, sizeof *q->spare[k]);
@@ -622,7 +613,7 @@ static int run_parallel(qn_vn_stream *st, collected *c, collected **spare, const
     for (; started < threads - 1; started++)
         if (pthread_create(&workers[started], NULL, parse_from_back, &q) != 0)
             break; /* fewer threads: the others take more pieces */
-    while (ok && (k = take_front(&q)) >= 0)
+    while (ok && (k = take(&q, 0)) >= 0)
         ok = run_stream(st, pieces[k].data, pieces[k].n, 0, collect, c);
     for (k = 0; k < started; k++)
         pthread_join(workers[k], NULL);
