@@ -8,6 +8,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 
 #define QN_PI_LITERAL 3.14159265358979323846264338327950288
 

@@ -36,6 +36,9 @@
 
 #define V_LOADU(p) QN_VP(loadu)(p)
 #define V_STOREU(p, v) QN_VP(storeu)(p, v)
+#define V_LOAD(p) QN_VP(load)(p) /* p aligned to the vector */
+#define V_STREAM(p, v) QN_VP(stream)(p, v) /* non-temporal; p aligned to the vector */
+#define V_STREAM_FENCE() _mm_sfence()
 #define V_ADD(a, b) QN_VP(add)(a, b)
 #define V_SUB(a, b) QN_VP(sub)(a, b)
 #define V_MUL(a, b) QN_VP(mul)(a, b)

@@ -428,13 +428,67 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         dst[j] = src[j];
 }
 
-/* one input of NI reals, one output of NO reals per element */
-#define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_)                                                   \
+#ifdef V_STREAM
+/* Large outputs by non-temporal stores: an ordinary store first reads the line it
+ * writes (read for ownership), so a DCM from a quaternion moves 176 bytes instead
+ * of 104. Blocks of QN_V_GROUP elements are written to a buffer (in L1) whose offset
+ * in a 64-byte line is the output's, and every output line they complete goes out by
+ * aligned streaming stores; the partial lines at both ends by ordinary ones. Only for
+ * outputs of QN_STREAM_MIN bytes or more: below, the output would still be in cache
+ * for its reader. The values are those of the blocks, whichever way they are written. */
+#define QN_V_LINE (64 / (int)sizeof(QN_REAL)) /* reals in a line */
+#define QN_V_GROUP 64 /* elements: a multiple of QN_W, and of a line for any element size */
+
+/* stage[0, a) are the reals of the output line before out + done, stage[a, a + len) the
+ * new ones (len a multiple of QN_V_LINE); writes the lines they complete and carries the
+ * rest to stage[0, a) */
+QN_VFN void QN_V(stream_lines)(QN_REAL *out, size_t done, QN_REAL *stage, size_t a, size_t len)
+{
+    size_t j = 0, k;
+    if (done == 0 && a > 0) { /* the first line: only from out on */
+        QN_V(copy_out)(out, stage + a, QN_V_LINE - a);
+        j = QN_V_LINE;
+    }
+    for (; j < len; j += QN_V_LINE)
+        for (k = 0; k < (size_t)QN_V_LINE; k += QN_W)
+            V_STREAM(out + (done + j + k - a), V_LOAD(stage + j + k));
+    QN_V(copy_out)(stage, stage + len, a);
+}
+
+/* whether out[0, n NO) goes by streaming stores (out aligned to its reals, as the value
+ * types are; the check keeps a misaligned caller on the ordinary path) */
+#define QN_V_STREAMS(out, n, NO)                                                               \
+    ((n) >= QN_V_GROUP && (n) * ((NO) * sizeof(QN_REAL)) >= QN_STREAM_MIN &&                   \
+     (uintptr_t)(out) % sizeof(QN_REAL) == 0)
+
+/* where STREAM and QN_V_STREAMS: the whole groups of [i, n) by BLOCK_CALL (on element
+ * i + k, writing to dst + k NO) through the stage; i ends after the last group */
+#define QN_V_STREAMED(STREAM, out, n, NO, BLOCK_CALL)                                          \
+    if ((STREAM) && QN_V_STREAMS(out, n, NO)) {                                                \
+        QN_REAL raw_[QN_V_GROUP * NO + 2 * QN_V_LINE];                                         \
+        QN_REAL *stage_ = raw_ + (QN_V_LINE - (uintptr_t)raw_ / sizeof(QN_REAL) % QN_V_LINE);  \
+        size_t a_ = (uintptr_t)(out) / sizeof(QN_REAL) % QN_V_LINE;                            \
+        QN_REAL *dst = stage_ + a_;                                                            \
+        for (; i + QN_V_GROUP <= n; i += QN_V_GROUP) {                                         \
+            for (k = 0; k < QN_V_GROUP; k += QN_W)                                             \
+                BLOCK_CALL;                                                                    \
+            QN_V(stream_lines)(out, i * NO, stage_, a_, QN_V_GROUP * NO);                      \
+        }                                                                                      \
+        QN_V(copy_out)(out + (i * NO - a_), stage_, a_);                                       \
+        V_STREAM_FENCE();                                                                      \
+    }
+#else
+#define QN_V_STREAMED(STREAM, out, n, NO, BLOCK_CALL)
+#endif
+
+/* one input of NI reals, one output of NO reals per element; STREAM: by QN_V_STREAMED */
+#define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_, STREAM)                                           \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *out, size_t n)                       \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL tin[QN_W * NI], tout[QN_W * NO];                                               \
         size_t i = 0, k;                                                                       \
+        QN_V_STREAMED(STREAM, out, n, NO, BLOCK(in + (i + k) * NI, dst + k * NO))              \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(in + i * NI, out + i * NO);                                                  \
         if (i < n) {                                                                           \
@@ -445,18 +499,21 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         }                                                                                      \
     }
 
-QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3)
-QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4)
-QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9)
-QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4)
+/* streaming where it measured faster (quatnav.h); the others are bound by their arithmetic
+ * or write less than they read */
+QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3, 0)
+QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4, 0)
+QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9, 1)
+QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4, 0)
 
 /* two inputs of 4 and NI reals, an output of NO reals per element */
-#define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_)                                                   \
+#define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_, STREAM)                                           \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL ta[QN_W * 4], tb[QN_W * NI], tout[QN_W * NO];                                  \
         size_t i = 0, k;                                                                       \
+        QN_V_STREAMED(STREAM, out, n, NO, BLOCK(a + (i + k) * 4, b + (i + k) * NI, dst + k * NO)) \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(a + i * 4, b + i * NI, out + i * NO);                                        \
         if (i < n) {                                                                           \
@@ -479,9 +536,9 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
     QN_V(rotate_block)(q, v, out, 0);
 }
 
-QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
-QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
-QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
+QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4, 1)
+QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3, 0)
+QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, 0)
 
 #undef QN_VC
 #undef QN_V_PIO2_1
@@ -505,6 +562,12 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
+#undef QN_V_STREAMED
+#ifdef V_STREAM
+#undef QN_V_LINE
+#undef QN_V_GROUP
+#undef QN_V_STREAMS
+#endif
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V
@@ -531,6 +594,9 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 #undef V_GT
 #undef V_LE
 #undef V_LOADU
+#undef V_LOAD
+#undef V_STREAM
+#undef V_STREAM_FENCE
 #undef V_LT
 #undef V_MASKED
 #undef V_MAX

@@ -641,6 +641,55 @@ static double QN_S(max_diff)(const QN_REAL *a, const QN_REAL *b, int k)
         CHECK(e_ <= 4 * TOL, what ": within a few ulp of the single-value function");          \
     } while (0)
 
+/* The streaming stores of large outputs (quat_to_dcm_n and multiply_n from
+ * QN_STREAM_MIN bytes of output on): at the first n that streams (whole groups and a
+ * tail), at every offset of the output in a 64-byte line and in place, the bits of
+ * calls in pieces below the threshold (ordinary stores); one element less too. The
+ * inputs repeat the BATCH_N of test_batch, invalid and rescaled ones included. */
+#define STREAM_PIECE 4096
+static void QN_S(test_batch_stream)(const QUAT *q0, const QUAT *p0)
+{
+    const size_t line = 64 / sizeof(QN_REAL);
+    const size_t nd = (QN_STREAM_MIN + sizeof(DCM) - 1) / sizeof(DCM);
+    const size_t nq = (QN_STREAM_MIN + sizeof(QUAT) - 1) / sizeof(QUAT);
+    const size_t nmax = nq > nd ? nq : nd;
+    QUAT *q = malloc(nmax * sizeof *q), *p = malloc(nmax * sizeof *p);
+    QUAT *mref = malloc(nq * sizeof *mref);
+    DCM *Cref = malloc(nd * sizeof *Cref);
+    QN_REAL *raw = malloc(nmax * sizeof(DCM) + 2 * 64), *base;
+    size_t i, off;
+    int same_dcm = 1, same_mul = 1;
+    if (!q || !p || !mref || !Cref || !raw) {
+        CHECK(0, "streaming test: memory");
+        free(q), free(p), free(mref), free(Cref), free(raw);
+        return;
+    }
+    base = raw + (line - (uintptr_t)raw / sizeof(QN_REAL) % line); /* on a line */
+    for (i = 0; i < nmax; i++)
+        q[i] = q0[i % BATCH_N], p[i] = p0[(i + 5) % BATCH_N];
+    for (i = 0; i < nd; i += STREAM_PIECE)
+        QN_S(qn_quat_to_dcm_n)(q + i, Cref + i, nd - i < STREAM_PIECE ? nd - i : STREAM_PIECE);
+    for (i = 0; i < nq; i += STREAM_PIECE)
+        QN_S(qn_multiply_n)(p + i, q + i, mref + i, nq - i < STREAM_PIECE ? nq - i : STREAM_PIECE);
+    for (off = 0; off < line; off++) {
+        DCM *C = (DCM *)(void *)(base + off);
+        QUAT *m = (QUAT *)(void *)(base + off);
+        QN_S(qn_quat_to_dcm_n)(q, C, nd);
+        same_dcm &= memcmp(C, Cref, nd * sizeof *C) == 0;
+        QN_S(qn_multiply_n)(p, q, m, nq);
+        same_mul &= memcmp(m, mref, nq * sizeof *m) == 0;
+    }
+    CHECK(same_dcm, "quat_to_dcm_n streaming at QN_STREAM_MIN: the bits of pieces, any offset");
+    CHECK(same_mul, "multiply_n streaming at QN_STREAM_MIN: the bits of pieces, any offset");
+    QN_S(qn_quat_to_dcm_n)(q, (DCM *)(void *)(base + 1), nd - 1);
+    CHECK(memcmp(base + 1, Cref, (nd - 1) * sizeof(DCM)) == 0, "quat_to_dcm_n below QN_STREAM_MIN");
+    memcpy(base + 3, p, nq * sizeof *p);
+    QN_S(qn_multiply_n)((QUAT *)(void *)(base + 3), q, (QUAT *)(void *)(base + 3), nq);
+    CHECK(memcmp(base + 3, mref, nq * sizeof *mref) == 0, "multiply_n streaming in place");
+    free(q), free(p), free(mref), free(Cref), free(raw);
+}
+#undef STREAM_PIECE
+
 static void QN_S(test_batch)(void)
 {
     static QUAT q[BATCH_N], p[BATCH_N], m[BATCH_N], m1[BATCH_N];
@@ -720,6 +769,7 @@ static void QN_S(test_batch)(void)
         QN_S(qn_to_ref_n)(q, v, r, BATCH_N);
         BATCH_CHECK("to_ref_n", QN_S(qn_to_ref_n)(&q[i_], &v[i_], &one_, 1), r, ref, 3);
     }
+    QN_S(test_batch_stream)(q, p);
 }
 
 static void QN_S(test_all)(void)
