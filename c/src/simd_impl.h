@@ -63,11 +63,9 @@ static const double QN_V(cos_poly)[] = {0.041666666666666595,   -0.0013888888888
 #define QN_V_UNTINY 0x1p+100
 #endif
 #define QN_V_COUNT(a) (sizeof(a) / sizeof((a)[0]))
-/* pi/2 and pi in head and tail, as in atan2_impl.h */
+/* pi/2 in head and tail, as in atan2_impl.h (pi is twice each, exactly) */
 #define QN_V_PIO2_H 1.5707963267948966
 #define QN_V_PIO2_T (1.5707963267948966 - (double)QN_C(1.5707963267948966) + 6.123233995736766e-17)
-#define QN_V_PI_H 3.141592653589793
-#define QN_V_PI_T (3.141592653589793 - (double)QN_C(3.141592653589793) + 1.2246467991473532e-16)
 
 /* p[0] + z p[1] + ... by Horner's rule, one FMA a term */
 QN_VFN VR QN_V(horner)(const QN_REAL *p, int n, VR z)
@@ -91,16 +89,26 @@ QN_VFN VR QN_V(horner)(const QN_REAL *p, int n, VR z)
  * large terms are added exactly, so the result is rounded once (measured
  * <= 0.66 ulp double, 0.75 ulp float, against 1 ulp for the scalar).
  * C99's signed zeros and infinities as there; a NaN input gives a NaN.
+ *
+ * atan2_known is the same function for a caller that knows more of its
+ * operands (QN_V_X_POSITIVE, QN_V_BOUNDED below, or'ed; a constant, so that
+ * the compiler leaves out the work it makes moot: the same bits, fewer
+ * operations).
  */
-QN_VFN VR QN_V(atan2)(VR y, VR x)
+#define QN_V_X_POSITIVE 1 /* x > 0: the quadrant is never pi */
+#define QN_V_BOUNDED 2    /* |x|, |y| <= QN_REAL_MAX / 4: only tiny inputs are rescaled */
+QN_VFN VR QN_V(atan2_known)(VR y, VR x, int known)
 {
     const VR one = QN_VC(1), zero = QN_VC(0);
     VR ax = V_ABS(x), ay = V_ABS(y);
-    VM swap = V_GT(ay, ax), xneg = V_SIGNMASK(x), mid, hi, neg;
+    VM swap = V_GT(ay, ax), mid, hi, neg, rare;
     /* the order of the operands keeps a NaN input in num or den (V_MIN, V_MAX) */
     VR num = V_MIN(ax, ay), den = V_MAX(ay, ax);
     VR c, nn, dn, inv, u, ul, z, p, qh, qt, ch, ct, s1, e, r;
-    if (M_BITS(M_OR(V_GT(den, QN_VC(QN_REAL_MAX / 4)), V_LT(num, QN_VC(QN_V_TINY))))) { /* rare */
+    rare = V_LT(num, QN_VC(QN_V_TINY));
+    if (!(known & QN_V_BOUNDED))
+        rare = M_OR(V_GT(den, QN_VC(QN_REAL_MAX / 4)), rare);
+    if (M_BITS(rare)) {
         const VR inf = QN_VC(INFINITY);
         /* inf/inf is atan(1), finite/inf is 0; keep den + c num finite; scale tiny inputs
          * by an exact power of two, so that num - c den and the residual below are exact
@@ -130,9 +138,17 @@ QN_VFN VR QN_V(atan2)(VR y, VR x)
     /* the angle q + s (atan(c) + u + p), q = 0, pi/2 or pi by the quadrant as in the scalar
      * (pi/2 + r, pi - r, pi/2 - r), s = +-1; the large parts added exactly (Dekker's
      * Fast2Sum), so that the result is rounded once */
-    neg = M_XOR(xneg, swap);
-    qh = V_SEL(swap, QN_VC(QN_V_PIO2_H), V_MASKED(xneg, QN_VC(QN_V_PI_H)));
-    qt = V_SEL(swap, QN_VC(QN_V_PIO2_T), V_MASKED(xneg, QN_VC(QN_V_PI_T)));
+    if (known & QN_V_X_POSITIVE) {
+        neg = swap;
+        qh = V_MASKED(swap, QN_VC(QN_V_PIO2_H));
+        qt = V_MASKED(swap, QN_VC(QN_V_PIO2_T));
+    } else { /* q = k pi/2, k = 0, 1, 2: exact products */
+        VM xneg = V_SIGNMASK(x);
+        VR k = V_SEL(swap, one, V_MASKED(xneg, QN_VC(2)));
+        neg = M_XOR(xneg, swap);
+        qh = V_MUL(k, QN_VC(QN_V_PIO2_H));
+        qt = V_MUL(k, QN_VC(QN_V_PIO2_T));
+    }
     /* atan(1/2) and atan(1) are entries 8 and 16 of the scalar table of atan(k/16); hi
      * implies mid, and the difference of the heads is exact (Sterbenz) */
     ch = V_ADD(V_MASKED(mid, V_SET(QN_S(atan_head)[8])),
@@ -207,11 +223,16 @@ QN_VFN void QN_V(sincos)(VR x, VR *s, VR *c)
     }
 }
 
-/* atan2 folded into (-pi, pi], as the scalar arg() */
-QN_VFN VR QN_V(arg)(VR im, VR re)
+QN_VFN VR QN_V(atan2)(VR y, VR x)
 {
-    VR a = QN_V(atan2)(im, re);
-    return V_SEL(V_LE(a, QN_VC(-QN_PI_LITERAL)), QN_VC(QN_PI_LITERAL), a);
+    return QN_V(atan2_known)(y, x, 0);
+}
+
+/* atan2 folded into (-pi, pi], as the scalar arg(): -pi (the least atan2 gives) to pi */
+QN_VFN VR QN_V(arg)(VR im, VR re, int known)
+{
+    VR a = QN_V(atan2_known)(im, re, known);
+    return V_NEG_IF(V_LE(a, QN_VC(-QN_PI_LITERAL)), a);
 }
 
 /* The lanes in the bit mask `slow`, by the single-value function: FIX_IN before the vector
@@ -254,10 +275,15 @@ QN_VFN void QN_V(quat_to_ypr_block)(const QN_REAL *in, QN_REAL *out)
     slow = QN_V_OFF_RANGE(V_ADD(V_ADD(V_ADD(V_MUL(x, x), V_MUL(y, y)), V_MUL(z, z)), V_MUL(w, w))) |
            (M_BITS(V_GE(n12, QN_VC(QN_REAL_MIN))) ^ M_ALL_BITS);
     QN_V_FIX_IN(QN_S(qn_quat_to_ypr)(QN_V_AT(QN_QUAT, in)));
-    pitch = QN_V(atan2)(V_MUL(two, V_SUB(V_MUL(w, y), V_MUL(x, z))), V_SQRT(n12));
-    yaw = QN_V(arg)(V_ADD(V_MUL(a, d), V_MUL(b, c)), V_SUB(V_MUL(a, c), V_MUL(b, d)));
+    /* the fast lanes' squared norms bound every operand far below QN_REAL_MAX / 4, and
+     * their n12 is normal */
+    pitch = QN_V(atan2_known)(V_MUL(two, V_SUB(V_MUL(w, y), V_MUL(x, z))), V_SQRT(n12),
+                              QN_V_X_POSITIVE | QN_V_BOUNDED);
+    yaw = QN_V(arg)(V_ADD(V_MUL(a, d), V_MUL(b, c)), V_SUB(V_MUL(a, c), V_MUL(b, d)),
+                    QN_V_BOUNDED);
     QN_V(store3)(out, 3, yaw, pitch,
-                 QN_V(arg)(V_SUB(V_MUL(b, c), V_MUL(a, d)), V_ADD(V_MUL(a, c), V_MUL(b, d))),
+                 QN_V(arg)(V_SUB(V_MUL(b, c), V_MUL(a, d)), V_ADD(V_MUL(a, c), V_MUL(b, d)),
+                           QN_V_BOUNDED),
                  V_NEXT(yaw));
     QN_V_FIX_OUT(QN_YPR, out);
 }
@@ -551,8 +577,8 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, 0)
 #undef QN_V_COUNT
 #undef QN_V_PIO2_H
 #undef QN_V_PIO2_T
-#undef QN_V_PI_H
-#undef QN_V_PI_T
+#undef QN_V_X_POSITIVE
+#undef QN_V_BOUNDED
 #undef QN_V_OFF_RANGE
 #undef QN_V_FIX_IN
 #undef QN_V_FIX_OUT
