@@ -93,21 +93,48 @@
 #define V_NEXT(a) _mm512_permutexvar_pd(_mm512_set_epi64(0, 7, 6, 5, 4, 3, 2, 1), a)
 #endif
 
-/* Structures to components and back: the AVX2 transposes on each half */
+/* Quaternions to components and back in two steps of one-uop permutes: (a, b) of the
+ * first QN_W / 2 elements and (c, d) by vpermt2 from two registers, then the halves of
+ * the two sets by 128-bit blocks (a 4 x W transpose; 8 permutes, against 20 for the
+ * AVX2 transposes on each half). QN_VLOAD_AB[l]: lane l of (a, b) in the pair of
+ * input registers (element l % (W/2), component l / (W/2)); c, d: + 2. */
+#if QN_IS_FLOAT
+#define QN_VLOAD_AB                                                                            \
+    _mm512_set_epi32(29, 25, 21, 17, 13, 9, 5, 1, 28, 24, 20, 16, 12, 8, 4, 0)
+#define QN_VSTORE_Q0                                                                           \
+    _mm512_set_epi32(27, 19, 11, 3, 26, 18, 10, 2, 25, 17, 9, 1, 24, 16, 8, 0)
+#define QN_VBLOCKS(a, b, imm) _mm512_shuffle_f32x4(a, b, imm)
+#else
+#define QN_VLOAD_AB _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0)
+#define QN_VSTORE_Q0 _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0)
+#define QN_VBLOCKS(a, b, imm) _mm512_shuffle_f64x2(a, b, imm)
+#endif
+#define QN_VPERM2(a, idx, b) QN_VP(permutex2var)(a, idx, b)
+#define QN_VPLUS(idx, k) QN_VI(add)(idx, QN_VI(set1)(k))
+
 QN_VFN void QN_V(load4)(const QN_REAL *p, VR *a, VR *b, VR *c, VR *d)
 {
-    QN_VH a0, b0, c0, d0, a1, b1, c1, d1;
-    QN_VHALF(load4)(p, &a0, &b0, &c0, &d0);
-    QN_VHALF(load4)(p + 4 * QN_VHW, &a1, &b1, &c1, &d1);
-    *a = QN_VJOIN(a0, a1), *b = QN_VJOIN(b0, b1), *c = QN_VJOIN(c0, c1), *d = QN_VJOIN(d0, d1);
+    VR v0 = V_LOADU(p), v1 = V_LOADU(p + QN_W), v2 = V_LOADU(p + 2 * QN_W);
+    VR v3 = V_LOADU(p + 3 * QN_W);
+    VR t0 = QN_VPERM2(v0, QN_VLOAD_AB, v1), t1 = QN_VPERM2(v0, QN_VPLUS(QN_VLOAD_AB, 2), v1);
+    VR t2 = QN_VPERM2(v2, QN_VLOAD_AB, v3), t3 = QN_VPERM2(v2, QN_VPLUS(QN_VLOAD_AB, 2), v3);
+    *a = QN_VBLOCKS(t0, t2, 0x44), *b = QN_VBLOCKS(t0, t2, 0xEE);
+    *c = QN_VBLOCKS(t1, t3, 0x44), *d = QN_VBLOCKS(t1, t3, 0xEE);
 }
 
+/* the inverse; QN_VSTORE_Q0[l]: lane l of the first output register in (a b | c d) of
+ * the first half of the elements; the second register: + QN_W / 4 */
 QN_VFN void QN_V(store4)(QN_REAL *p, VR a, VR b, VR c, VR d)
 {
-    QN_VHALF(store4)(p, QN_VLO(a), QN_VLO(b), QN_VLO(c), QN_VLO(d));
-    QN_VHALF(store4)(p + 4 * QN_VHW, QN_VHI(a), QN_VHI(b), QN_VHI(c), QN_VHI(d));
+    VR t0 = QN_VBLOCKS(a, b, 0x44), t2 = QN_VBLOCKS(a, b, 0xEE);
+    VR t1 = QN_VBLOCKS(c, d, 0x44), t3 = QN_VBLOCKS(c, d, 0xEE);
+    V_STOREU(p, QN_VPERM2(t0, QN_VSTORE_Q0, t1));
+    V_STOREU(p + QN_W, QN_VPERM2(t0, QN_VPLUS(QN_VSTORE_Q0, QN_W / 4), t1));
+    V_STOREU(p + 2 * QN_W, QN_VPERM2(t2, QN_VSTORE_Q0, t3));
+    V_STOREU(p + 3 * QN_W, QN_VPERM2(t2, QN_VPLUS(QN_VSTORE_Q0, QN_W / 4), t3));
 }
 
+/* Vectors and DCM rows: the AVX2 transposes on each half */
 QN_VFN void QN_V(load3)(const QN_REAL *p, size_t s, VR *a, VR *b, VR *c)
 {
     QN_VH a0, b0, c0, a1, b1, c1;
@@ -121,6 +148,57 @@ QN_VFN void QN_V(store3)(QN_REAL *p, size_t s, VR a, VR b, VR c, VR d)
     QN_VHALF(store3)(p, s, QN_VLO(a), QN_VLO(b), QN_VLO(c), QN_VLO(d));
     QN_VHALF(store3)(p + QN_VHW * s, s, QN_VHI(a), QN_VHI(b), QN_VHI(c), QN_VHI(d));
 }
+
+#if !QN_IS_FLOAT
+/* A block of 8 DCMs, 9 whole registers: the 8 x 8 transpose of the first 8 entries
+ * (T_e: element e's m[0..7]; unpacks, then 128-bit blocks twice), then register j >= 1
+ * of the output is T_(j-1)[9-j..7], m[8] of element j-1 and T_j[0..7-j]: one two-source
+ * permute and the entry of m[8] under a mask (38 permutes, against 63 and 24 stores for
+ * the rows by the AVX2 transposes on each half). */
+#define QN_V_STORE9
+#define QN_VIDX(a, b, c, d, e, f, g, h) _mm512_set_epi64(h, g, f, e, d, c, b, a)
+QN_VFN void QN_V(store9)(double *p, const VR m[9])
+{
+    VR u[8], h[8], t[8];
+    int k;
+    for (k = 0; k < 4; k++) {
+        u[2 * k] = _mm512_unpacklo_pd(m[2 * k], m[2 * k + 1]);     /* even elements */
+        u[2 * k + 1] = _mm512_unpackhi_pd(m[2 * k], m[2 * k + 1]); /* odd elements */
+    }
+    for (k = 0; k < 2; k++) { /* k: even, odd elements */
+        h[k] = _mm512_shuffle_f64x2(u[k], u[k + 2], 0x44);         /* elements k, k + 2 */
+        h[k + 2] = _mm512_shuffle_f64x2(u[k + 4], u[k + 6], 0x44);
+        h[k + 4] = _mm512_shuffle_f64x2(u[k], u[k + 2], 0xEE);     /* k + 4, k + 6 */
+        h[k + 6] = _mm512_shuffle_f64x2(u[k + 4], u[k + 6], 0xEE);
+        t[k] = _mm512_shuffle_f64x2(h[k], h[k + 2], 0x88);
+        t[k + 2] = _mm512_shuffle_f64x2(h[k], h[k + 2], 0xDD);
+        t[k + 4] = _mm512_shuffle_f64x2(h[k + 4], h[k + 6], 0x88);
+        t[k + 6] = _mm512_shuffle_f64x2(h[k + 4], h[k + 6], 0xDD);
+    }
+    V_STOREU(p, t[0]);
+    V_STOREU(p + 8, _mm512_permutex2var_pd(m[8], QN_VIDX(0, 8, 9, 10, 11, 12, 13, 14), t[1]));
+    V_STOREU(p + 16, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[1], QN_VIDX(7, 0, 8, 9, 10, 11, 12, 13), t[2]),
+                         1 << 1, _mm512_set1_epi64(1), m[8]));
+    V_STOREU(p + 24, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[2], QN_VIDX(6, 7, 0, 8, 9, 10, 11, 12), t[3]),
+                         1 << 2, _mm512_set1_epi64(2), m[8]));
+    V_STOREU(p + 32, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[3], QN_VIDX(5, 6, 7, 0, 8, 9, 10, 11), t[4]),
+                         1 << 3, _mm512_set1_epi64(3), m[8]));
+    V_STOREU(p + 40, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[4], QN_VIDX(4, 5, 6, 7, 0, 8, 9, 10), t[5]),
+                         1 << 4, _mm512_set1_epi64(4), m[8]));
+    V_STOREU(p + 48, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[5], QN_VIDX(3, 4, 5, 6, 7, 0, 8, 9), t[6]),
+                         1 << 5, _mm512_set1_epi64(5), m[8]));
+    V_STOREU(p + 56, _mm512_mask_permutexvar_pd(
+                         _mm512_permutex2var_pd(t[6], QN_VIDX(2, 3, 4, 5, 6, 7, 0, 8), t[7]),
+                         1 << 6, _mm512_set1_epi64(6), m[8]));
+    V_STOREU(p + 64, _mm512_permutex2var_pd(t[7], QN_VIDX(1, 2, 3, 4, 5, 6, 7, 15), m[8]));
+}
+#undef QN_VIDX
+#endif
 
 #include "simd_impl.h"
 
@@ -136,4 +214,9 @@ QN_VFN void QN_V(store3)(QN_REAL *p, size_t s, VR a, VR b, VR c, VR d)
 #undef QN_VJOIN
 #undef QN_VHALF
 #undef QN_VHW
+#undef QN_VLOAD_AB
+#undef QN_VSTORE_Q0
+#undef QN_VBLOCKS
+#undef QN_VPERM2
+#undef QN_VPLUS
 #undef QN_VCMP

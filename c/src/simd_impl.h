@@ -311,11 +311,21 @@ QN_VFN void QN_V(ypr_to_quat_block)(const QN_REAL *in, QN_REAL *out)
     QN_V(store4)(out, V_NEG_IF(neg, x), V_NEG_IF(neg, y), V_NEG_IF(neg, z), V_NEG_IF(neg, w));
 }
 
+#ifndef QN_V_STORE9
+/* a block of DCMs row by row (each row's fourth lane: the next row's first entry) */
+QN_VFN void QN_V(store9)(QN_REAL *p, const VR m[9])
+{
+    QN_V(store3)(p, 9, m[0], m[1], m[2], m[3]);
+    QN_V(store3)(p + 3, 9, m[3], m[4], m[5], m[6]);
+    QN_V(store3)(p + 6, 9, m[6], m[7], m[8], V_NEXT(m[0]));
+}
+#endif
+
 /* mirrors qn_quat_to_dcm (AN002 §3) */
 QN_VFN void QN_V(quat_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
 {
     const VR one = QN_VC(1);
-    VR x, y, z, w, n2, s, xs, ys, zs, wx, wy, wz, xx, xy, xz, yy, yz, zz, m00, m10, m20;
+    VR x, y, z, w, n2, s, xs, ys, zs, wx, wy, wz, xx, xy, xz, yy, yz, zz, m[9];
     QN_DCM fix[QN_W];
     int slow, l;
     QN_V(load4)(in, &x, &y, &z, &w);
@@ -335,12 +345,16 @@ QN_VFN void QN_V(quat_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
     yy = V_MUL(y, ys);
     yz = V_MUL(y, zs);
     zz = V_MUL(z, zs);
-    m00 = V_SUB(one, V_ADD(yy, zz));
-    m10 = V_SUB(xy, wz);
-    m20 = V_ADD(xz, wy);
-    QN_V(store3)(out, 9, m00, V_ADD(xy, wz), V_SUB(xz, wy), m10);
-    QN_V(store3)(out + 3, 9, m10, V_SUB(one, V_ADD(xx, zz)), V_ADD(yz, wx), m20);
-    QN_V(store3)(out + 6, 9, m20, V_SUB(yz, wx), V_SUB(one, V_ADD(xx, yy)), V_NEXT(m00));
+    m[0] = V_SUB(one, V_ADD(yy, zz));
+    m[1] = V_ADD(xy, wz);
+    m[2] = V_SUB(xz, wy);
+    m[3] = V_SUB(xy, wz);
+    m[4] = V_SUB(one, V_ADD(xx, zz));
+    m[5] = V_ADD(yz, wx);
+    m[6] = V_ADD(xz, wy);
+    m[7] = V_SUB(yz, wx);
+    m[8] = V_SUB(one, V_ADD(xx, yy));
+    QN_V(store9)(out, m);
     QN_V_FIX_OUT(QN_DCM, out);
 }
 
@@ -487,34 +501,45 @@ QN_VFN void QN_V(stream_lines)(QN_REAL *out, size_t done, QN_REAL *stage, size_t
     ((n) >= QN_V_GROUP && (n) * ((NO) * sizeof(QN_REAL)) >= QN_STREAM_MIN &&                   \
      (uintptr_t)(out) % sizeof(QN_REAL) == 0)
 
-/* where STREAM and QN_V_STREAMS: the whole groups of [i, n) by BLOCK_CALL (on element
- * i + k, writing to dst + k NO) through the stage; i ends after the last group */
-#define QN_V_STREAMED(STREAM, out, n, NO, BLOCK_CALL)                                          \
-    if ((STREAM) && QN_V_STREAMS(out, n, NO)) {                                                \
-        QN_REAL raw_[QN_V_GROUP * NO + 2 * QN_V_LINE];                                         \
-        QN_REAL *stage_ = raw_ + (QN_V_LINE - (uintptr_t)raw_ / sizeof(QN_REAL) % QN_V_LINE);  \
-        size_t a_ = (uintptr_t)(out) / sizeof(QN_REAL) % QN_V_LINE;                            \
-        QN_REAL *dst = stage_ + a_;                                                            \
-        for (; i + QN_V_GROUP <= n; i += QN_V_GROUP) {                                         \
+/* The driver's first element not done: after the whole groups of [0, n) through the
+ * stage where QN_V_STREAMS, by QN_V(NAME##_groups), which runs BLOCK_CALL on element
+ * i + k writing to dst + k NO; 0 for STREAM = QN_V_ORDINARY. */
+#define QN_V_STREAMING_FN(NAME, PARAMS, NO, BLOCK_CALL)                                        \
+    QN_VFN size_t QN_V(NAME##_groups) PARAMS                                                   \
+    {                                                                                          \
+        QN_REAL raw[QN_V_GROUP * NO + 2 * QN_V_LINE];                                          \
+        QN_REAL *stage = raw + (QN_V_LINE - (uintptr_t)raw / sizeof(QN_REAL) % QN_V_LINE);     \
+        size_t off = (uintptr_t)out / sizeof(QN_REAL) % QN_V_LINE, i, k;                       \
+        QN_REAL *dst = stage + off;                                                            \
+        for (i = 0; i + QN_V_GROUP <= n; i += QN_V_GROUP) {                                    \
             for (k = 0; k < QN_V_GROUP; k += QN_W)                                             \
                 BLOCK_CALL;                                                                    \
-            QN_V(stream_lines)(out, i * NO, stage_, a_, QN_V_GROUP * NO);                      \
+            QN_V(stream_lines)(out, i * NO, stage, off, QN_V_GROUP * NO);                      \
         }                                                                                      \
-        QN_V(copy_out)(out + (i * NO - a_), stage_, a_);                                       \
+        QN_V(copy_out)(out + (i * NO - off), stage, off);                                      \
         V_STREAM_FENCE();                                                                      \
+        return i;                                                                              \
     }
+#define QN_V_STREAMING_START(NAME, ARGS, NO)                                                   \
+    (QN_V_STREAMS(out, n, NO) ? QN_V(NAME##_groups) ARGS : 0)
 #else
-#define QN_V_STREAMED(STREAM, out, n, NO, BLOCK_CALL)
+#define QN_V_STREAMING_FN(NAME, PARAMS, NO, BLOCK_CALL)
+#define QN_V_STREAMING_START(NAME, ARGS, NO) 0
 #endif
+#define QN_V_ORDINARY_FN(NAME, PARAMS, NO, BLOCK_CALL)
+#define QN_V_ORDINARY_START(NAME, ARGS, NO) 0
 
-/* one input of NI reals, one output of NO reals per element; STREAM: by QN_V_STREAMED */
+/* one input of NI reals, one output of NO reals per element; STREAM: QN_V_STREAMING or
+ * QN_V_ORDINARY */
 #define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_, STREAM)                                           \
+    STREAM##_FN(NAME, (const QN_REAL *in, QN_REAL *out, size_t n), NO_,                        \
+                BLOCK(in + (i + k) * NI_, dst + k * NO_))                                      \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *out, size_t n)                       \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL tin[QN_W * NI], tout[QN_W * NO];                                               \
-        size_t i = 0, k;                                                                       \
-        QN_V_STREAMED(STREAM, out, n, NO, BLOCK(in + (i + k) * NI, dst + k * NO))              \
+        size_t i = STREAM##_START(NAME, (in, out, n), NO), k;                                  \
+        in += i * NI, out += i * NO, n -= i, i = 0; /* loops from 0: AVX2 quat_to_dcm 4% */   \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(in + i * NI, out + i * NO);                                                  \
         if (i < n) {                                                                           \
@@ -527,19 +552,21 @@ QN_VFN void QN_V(stream_lines)(QN_REAL *out, size_t done, QN_REAL *stage, size_t
 
 /* streaming where it measured faster (quatnav.h); the others are bound by their arithmetic
  * or write less than they read */
-QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3, 0)
-QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4, 0)
-QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9, 1)
-QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4, 0)
+QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3, QN_V_ORDINARY)
+QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4, QN_V_ORDINARY)
+QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9, QN_V_STREAMING)
+QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4, QN_V_ORDINARY)
 
 /* two inputs of 4 and NI reals, an output of NO reals per element */
 #define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_, STREAM)                                           \
+    STREAM##_FN(NAME, (const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n), NO_,       \
+                BLOCK(a + (i + k) * 4, b + (i + k) * NI_, dst + k * NO_))                      \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL ta[QN_W * 4], tb[QN_W * NI], tout[QN_W * NO];                                  \
-        size_t i = 0, k;                                                                       \
-        QN_V_STREAMED(STREAM, out, n, NO, BLOCK(a + (i + k) * 4, b + (i + k) * NI, dst + k * NO)) \
+        size_t i = STREAM##_START(NAME, (a, b, out, n), NO), k;                                \
+        a += i * 4, b += i * NI, out += i * NO, n -= i, i = 0;                                 \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(a + i * 4, b + i * NI, out + i * NO);                                        \
         if (i < n) {                                                                           \
@@ -562,9 +589,9 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
     QN_V(rotate_block)(q, v, out, 0);
 }
 
-QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4, 1)
-QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3, 0)
-QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, 0)
+QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4, QN_V_STREAMING)
+QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3, QN_V_ORDINARY)
+QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, QN_V_ORDINARY)
 
 #undef QN_VC
 #undef QN_V_PIO2_1
@@ -577,6 +604,7 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, 0)
 #undef QN_V_COUNT
 #undef QN_V_PIO2_H
 #undef QN_V_PIO2_T
+#undef QN_V_STORE9
 #undef QN_V_X_POSITIVE
 #undef QN_V_BOUNDED
 #undef QN_V_OFF_RANGE
@@ -588,7 +616,10 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, 0)
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
-#undef QN_V_STREAMED
+#undef QN_V_STREAMING_FN
+#undef QN_V_STREAMING_START
+#undef QN_V_ORDINARY_FN
+#undef QN_V_ORDINARY_START
 #ifdef V_STREAM
 #undef QN_V_LINE
 #undef QN_V_GROUP
