@@ -291,11 +291,12 @@ qn_quatf qn_align_resultf(const qn_align_accf *acc);
  * gimbal locks and zero vectors are computed by the single-value functions.
  *
  * qn_quat_to_dcm_n and qn_multiply_n write an output of QN_STREAM_MIN bytes or
- * more with non-temporal stores on x86-64 (1.2-1.5x faster into memory that is
- * not in the cache: no read of each line before it is written; elsewhere, and
- * for the other functions, it measured no faster); the values are the same. Into
- * freshly mapped memory, whose pages the kernel zeroes in the cache on the first
- * write, ordinary stores are faster: call in pieces below QN_STREAM_MIN there. */
+ * more with non-temporal stores on x86-64: 1.2-1.6x faster into memory that is
+ * not in the cache (no read of each line before it is written); the other
+ * functions measured no faster so, and NEON has no such store among its
+ * intrinsics. The values are the same. Into freshly mapped memory, whose pages
+ * the kernel zeroes in the cache on the first write, ordinary stores are faster:
+ * call in pieces below QN_STREAM_MIN there. */
 #ifndef QN_STREAM_MIN
 #define QN_STREAM_MIN ((size_t)16 << 20) /* bytes: above what a large cache would still hold */
 #endif
