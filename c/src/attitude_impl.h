@@ -116,7 +116,7 @@ QN_AXIS_ANGLE QN_S(qn_quat_to_axis_angle)(QN_QUAT q)
 {
     QN_AXIS_ANGLE r;
     QN_REAL v[4] = {q.x, q.y, q.z, q.w};
-    QN_REAL s, k;
+    QN_REAL s, k, t;
     int ex;
     if (QN_S(scale_norm2)(v, 4, &ex) == 0) {
         r.axis.x = r.axis.y = r.axis.z = r.angle = NAN;
@@ -124,9 +124,12 @@ QN_AXIS_ANGLE QN_S(qn_quat_to_axis_angle)(QN_QUAT q)
     }
     /* the vector part alone may still be tiny next to w: scale it on its own, and undo
      * that scale only for the angle, 2 atan2(|v|, |w|), which keeps full relative
-     * precision for tiny angles (2 acos(w) loses all of it) */
+     * precision for tiny angles (2 acos(w) loses all of it); a subnormal |v| is not
+     * rounded first: atan2 is |v|/|w| there (|w| is near 1) */
     s = QN_M(sqrt)(QN_S(scale_norm2)(v, 3, &ex));
-    r.angle = 2 * QN_S(fast_atan2)(QN_M(ldexp)(s, ex), QN_M(fabs)(v[3]));
+    t = QN_M(ldexp)(s, ex);
+    r.angle = t < QN_REAL_MIN ? QN_M(ldexp)(2 * s / QN_M(fabs)(v[3]), ex)
+                              : 2 * QN_S(fast_atan2)(t, QN_M(fabs)(v[3]));
     if (s == 0) {
         r.axis.x = 0;
         r.axis.y = 0;

@@ -148,6 +148,12 @@ static void QN_S(test_named_cases)(void)
     {
         QN_AXIS_ANGLE_T aa = QN_S(qn_quat_to_axis_angle)(QN_S(quat)(0, 0, sin(0.5e-12), cos(0.5e-12)));
         CHECK(fabs(aa.angle - 1e-12) <= 1e-12 * TOL, "1e-12 rad: angle to relative precision");
+        /* a subnormal vector part: 2 |v| / w, not 2 round(|v|) / w (subnormal steps of 41%) */
+        {
+            const double tiny = ldexp(1, (sizeof(QN_REAL) == 8 ? DBL_MIN_EXP : FLT_MIN_EXP) - QN_MANT_DIG);
+            aa = QN_S(qn_quat_to_axis_angle)(QN_S(quat)(tiny, tiny, 0, 0.0625));
+            CHECK(fabs(aa.angle - 32 * sqrt(2) * tiny) <= tiny, "subnormal vector part: angle to its step");
+        }
         r = QN_S(qn_quat_to_ypr)(QN_S(quat)(sin(0.5e-5), 0, 0, cos(0.5e-5)));
         CHECK(fabs(r.roll - 1e-5) <= 1e-5 * TOL && r.yaw == 0, "1e-5 rad roll");
     }
