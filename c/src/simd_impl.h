@@ -63,11 +63,9 @@ static const double QN_V(cos_poly)[] = {0.041666666666666595,   -0.0013888888888
 #define QN_V_UNTINY 0x1p+100
 #endif
 #define QN_V_COUNT(a) (sizeof(a) / sizeof((a)[0]))
-/* pi/2 and pi in head and tail, as in atan2_impl.h */
+/* pi/2 in head and tail, as in atan2_impl.h (pi is twice each, exactly) */
 #define QN_V_PIO2_H 1.5707963267948966
 #define QN_V_PIO2_T (1.5707963267948966 - (double)QN_C(1.5707963267948966) + 6.123233995736766e-17)
-#define QN_V_PI_H 3.141592653589793
-#define QN_V_PI_T (3.141592653589793 - (double)QN_C(3.141592653589793) + 1.2246467991473532e-16)
 
 /* p[0] + z p[1] + ... by Horner's rule, one FMA a term */
 QN_VFN VR QN_V(horner)(const QN_REAL *p, int n, VR z)
@@ -91,16 +89,26 @@ QN_VFN VR QN_V(horner)(const QN_REAL *p, int n, VR z)
  * large terms are added exactly, so the result is rounded once (measured
  * <= 0.66 ulp double, 0.75 ulp float, against 1 ulp for the scalar).
  * C99's signed zeros and infinities as there; a NaN input gives a NaN.
+ *
+ * atan2_known is the same function for a caller that knows more of its
+ * operands (QN_V_X_POSITIVE, QN_V_BOUNDED below, or'ed; a constant, so that
+ * the compiler leaves out the work it makes moot: the same bits, fewer
+ * operations).
  */
-QN_VFN VR QN_V(atan2)(VR y, VR x)
+#define QN_V_X_POSITIVE 1 /* x > 0: the quadrant is never pi */
+#define QN_V_BOUNDED 2    /* |x|, |y| <= QN_REAL_MAX / 4: only tiny inputs are rescaled */
+QN_VFN VR QN_V(atan2_known)(VR y, VR x, int known)
 {
     const VR one = QN_VC(1), zero = QN_VC(0);
     VR ax = V_ABS(x), ay = V_ABS(y);
-    VM swap = V_GT(ay, ax), xneg = V_SIGNMASK(x), mid, hi, neg;
+    VM swap = V_GT(ay, ax), mid, hi, neg, rare;
     /* the order of the operands keeps a NaN input in num or den (V_MIN, V_MAX) */
     VR num = V_MIN(ax, ay), den = V_MAX(ay, ax);
     VR c, nn, dn, inv, u, ul, z, p, qh, qt, ch, ct, s1, e, r;
-    if (M_BITS(M_OR(V_GT(den, QN_VC(QN_REAL_MAX / 4)), V_LT(num, QN_VC(QN_V_TINY))))) { /* rare */
+    rare = V_LT(num, QN_VC(QN_V_TINY));
+    if (!(known & QN_V_BOUNDED))
+        rare = M_OR(V_GT(den, QN_VC(QN_REAL_MAX / 4)), rare);
+    if (M_BITS(rare)) {
         const VR inf = QN_VC(INFINITY);
         /* inf/inf is atan(1), finite/inf is 0; keep den + c num finite; scale tiny inputs
          * by an exact power of two, so that num - c den and the residual below are exact
@@ -130,9 +138,17 @@ QN_VFN VR QN_V(atan2)(VR y, VR x)
     /* the angle q + s (atan(c) + u + p), q = 0, pi/2 or pi by the quadrant as in the scalar
      * (pi/2 + r, pi - r, pi/2 - r), s = +-1; the large parts added exactly (Dekker's
      * Fast2Sum), so that the result is rounded once */
-    neg = M_XOR(xneg, swap);
-    qh = V_SEL(swap, QN_VC(QN_V_PIO2_H), V_MASKED(xneg, QN_VC(QN_V_PI_H)));
-    qt = V_SEL(swap, QN_VC(QN_V_PIO2_T), V_MASKED(xneg, QN_VC(QN_V_PI_T)));
+    if (known & QN_V_X_POSITIVE) {
+        neg = swap;
+        qh = V_MASKED(swap, QN_VC(QN_V_PIO2_H));
+        qt = V_MASKED(swap, QN_VC(QN_V_PIO2_T));
+    } else { /* q = k pi/2, k = 0, 1, 2: exact products */
+        VM xneg = V_SIGNMASK(x);
+        VR k = V_SEL(swap, one, V_MASKED(xneg, QN_VC(2)));
+        neg = M_XOR(xneg, swap);
+        qh = V_MUL(k, QN_VC(QN_V_PIO2_H));
+        qt = V_MUL(k, QN_VC(QN_V_PIO2_T));
+    }
     /* atan(1/2) and atan(1) are entries 8 and 16 of the scalar table of atan(k/16); hi
      * implies mid, and the difference of the heads is exact (Sterbenz) */
     ch = V_ADD(V_MASKED(mid, V_SET(QN_S(atan_head)[8])),
@@ -207,11 +223,16 @@ QN_VFN void QN_V(sincos)(VR x, VR *s, VR *c)
     }
 }
 
-/* atan2 folded into (-pi, pi], as the scalar arg() */
-QN_VFN VR QN_V(arg)(VR im, VR re)
+QN_VFN VR QN_V(atan2)(VR y, VR x)
 {
-    VR a = QN_V(atan2)(im, re);
-    return V_SEL(V_LE(a, QN_VC(-QN_PI_LITERAL)), QN_VC(QN_PI_LITERAL), a);
+    return QN_V(atan2_known)(y, x, 0);
+}
+
+/* atan2 folded into (-pi, pi], as the scalar arg(): -pi (the least atan2 gives) to pi */
+QN_VFN VR QN_V(arg)(VR im, VR re, int known)
+{
+    VR a = QN_V(atan2_known)(im, re, known);
+    return V_NEG_IF(V_LE(a, QN_VC(-QN_PI_LITERAL)), a);
 }
 
 /* The lanes in the bit mask `slow`, by the single-value function: FIX_IN before the vector
@@ -254,10 +275,15 @@ QN_VFN void QN_V(quat_to_ypr_block)(const QN_REAL *in, QN_REAL *out)
     slow = QN_V_OFF_RANGE(V_ADD(V_ADD(V_ADD(V_MUL(x, x), V_MUL(y, y)), V_MUL(z, z)), V_MUL(w, w))) |
            (M_BITS(V_GE(n12, QN_VC(QN_REAL_MIN))) ^ M_ALL_BITS);
     QN_V_FIX_IN(QN_S(qn_quat_to_ypr)(QN_V_AT(QN_QUAT, in)));
-    pitch = QN_V(atan2)(V_MUL(two, V_SUB(V_MUL(w, y), V_MUL(x, z))), V_SQRT(n12));
-    yaw = QN_V(arg)(V_ADD(V_MUL(a, d), V_MUL(b, c)), V_SUB(V_MUL(a, c), V_MUL(b, d)));
+    /* the fast lanes' squared norms bound every operand far below QN_REAL_MAX / 4, and
+     * their n12 is normal */
+    pitch = QN_V(atan2_known)(V_MUL(two, V_SUB(V_MUL(w, y), V_MUL(x, z))), V_SQRT(n12),
+                              QN_V_X_POSITIVE | QN_V_BOUNDED);
+    yaw = QN_V(arg)(V_ADD(V_MUL(a, d), V_MUL(b, c)), V_SUB(V_MUL(a, c), V_MUL(b, d)),
+                    QN_V_BOUNDED);
     QN_V(store3)(out, 3, yaw, pitch,
-                 QN_V(arg)(V_SUB(V_MUL(b, c), V_MUL(a, d)), V_ADD(V_MUL(a, c), V_MUL(b, d))),
+                 QN_V(arg)(V_SUB(V_MUL(b, c), V_MUL(a, d)), V_ADD(V_MUL(a, c), V_MUL(b, d)),
+                           QN_V_BOUNDED),
                  V_NEXT(yaw));
     QN_V_FIX_OUT(QN_YPR, out);
 }
@@ -285,11 +311,21 @@ QN_VFN void QN_V(ypr_to_quat_block)(const QN_REAL *in, QN_REAL *out)
     QN_V(store4)(out, V_NEG_IF(neg, x), V_NEG_IF(neg, y), V_NEG_IF(neg, z), V_NEG_IF(neg, w));
 }
 
+#ifndef QN_V_STORE9
+/* a block of DCMs row by row (each row's fourth lane: the next row's first entry) */
+QN_VFN void QN_V(store9)(QN_REAL *p, const VR m[9])
+{
+    QN_V(store3)(p, 9, m[0], m[1], m[2], m[3]);
+    QN_V(store3)(p + 3, 9, m[3], m[4], m[5], m[6]);
+    QN_V(store3)(p + 6, 9, m[6], m[7], m[8], V_NEXT(m[0]));
+}
+#endif
+
 /* mirrors qn_quat_to_dcm (AN002 §3) */
 QN_VFN void QN_V(quat_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
 {
     const VR one = QN_VC(1);
-    VR x, y, z, w, n2, s, xs, ys, zs, wx, wy, wz, xx, xy, xz, yy, yz, zz, m00, m10, m20;
+    VR x, y, z, w, n2, s, xs, ys, zs, wx, wy, wz, xx, xy, xz, yy, yz, zz, m[9];
     QN_DCM fix[QN_W];
     int slow, l;
     QN_V(load4)(in, &x, &y, &z, &w);
@@ -309,12 +345,16 @@ QN_VFN void QN_V(quat_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
     yy = V_MUL(y, ys);
     yz = V_MUL(y, zs);
     zz = V_MUL(z, zs);
-    m00 = V_SUB(one, V_ADD(yy, zz));
-    m10 = V_SUB(xy, wz);
-    m20 = V_ADD(xz, wy);
-    QN_V(store3)(out, 9, m00, V_ADD(xy, wz), V_SUB(xz, wy), m10);
-    QN_V(store3)(out + 3, 9, m10, V_SUB(one, V_ADD(xx, zz)), V_ADD(yz, wx), m20);
-    QN_V(store3)(out + 6, 9, m20, V_SUB(yz, wx), V_SUB(one, V_ADD(xx, yy)), V_NEXT(m00));
+    m[0] = V_SUB(one, V_ADD(yy, zz));
+    m[1] = V_ADD(xy, wz);
+    m[2] = V_SUB(xz, wy);
+    m[3] = V_SUB(xy, wz);
+    m[4] = V_SUB(one, V_ADD(xx, zz));
+    m[5] = V_ADD(yz, wx);
+    m[6] = V_ADD(xz, wy);
+    m[7] = V_SUB(yz, wx);
+    m[8] = V_SUB(one, V_ADD(xx, yy));
+    QN_V(store9)(out, m);
     QN_V_FIX_OUT(QN_DCM, out);
 }
 
@@ -428,13 +468,78 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         dst[j] = src[j];
 }
 
-/* one input of NI reals, one output of NO reals per element */
-#define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_)                                                   \
+#ifdef V_STREAM
+/* Large outputs by non-temporal stores: an ordinary store first reads the line it
+ * writes (read for ownership), so a DCM from a quaternion moves 176 bytes instead
+ * of 104. Blocks of QN_V_GROUP elements are written to a buffer (in L1) whose offset
+ * in a 64-byte line is the output's, and every output line they complete goes out by
+ * aligned streaming stores; the partial lines at both ends by ordinary ones. Only for
+ * outputs of QN_STREAM_MIN bytes or more: below, the output would still be in cache
+ * for its reader. The values are those of the blocks, whichever way they are written. */
+#define QN_V_LINE (64 / (int)sizeof(QN_REAL)) /* reals in a line */
+#define QN_V_GROUP 64 /* elements: a multiple of QN_W, and of a line for any element size */
+
+/* stage[0, a) are the reals of the output line before out + done, stage[a, a + len) the
+ * new ones (len a multiple of QN_V_LINE); writes the lines they complete and carries the
+ * rest to stage[0, a) */
+QN_VFN void QN_V(stream_lines)(QN_REAL *out, size_t done, QN_REAL *stage, size_t a, size_t len)
+{
+    size_t j = 0, k;
+    if (done == 0 && a > 0) { /* the first line: only from out on */
+        QN_V(copy_out)(out, stage + a, QN_V_LINE - a);
+        j = QN_V_LINE;
+    }
+    for (; j < len; j += QN_V_LINE)
+        for (k = 0; k < (size_t)QN_V_LINE; k += QN_W)
+            V_STREAM(out + (done + j + k - a), V_LOAD(stage + j + k));
+    QN_V(copy_out)(stage, stage + len, a);
+}
+
+/* whether out[0, n NO) goes by streaming stores (out aligned to its reals, as the value
+ * types are; the check keeps a misaligned caller on the ordinary path) */
+#define QN_V_STREAMS(out, n, NO)                                                               \
+    ((n) >= QN_V_GROUP && (n) * ((NO) * sizeof(QN_REAL)) >= QN_STREAM_MIN &&                   \
+     (uintptr_t)(out) % sizeof(QN_REAL) == 0)
+
+/* The driver's first element not done: after the whole groups of [0, n) through the
+ * stage where QN_V_STREAMS, by QN_V(NAME##_groups), which runs BLOCK_CALL on element
+ * i + k writing to dst + k NO; 0 for STREAM = QN_V_ORDINARY. */
+#define QN_V_STREAMING_FN(NAME, PARAMS, NO, BLOCK_CALL)                                        \
+    QN_VFN size_t QN_V(NAME##_groups) PARAMS                                                   \
+    {                                                                                          \
+        QN_REAL raw[QN_V_GROUP * NO + 2 * QN_V_LINE];                                          \
+        QN_REAL *stage = raw + (QN_V_LINE - (uintptr_t)raw / sizeof(QN_REAL) % QN_V_LINE);     \
+        size_t off = (uintptr_t)out / sizeof(QN_REAL) % QN_V_LINE, i, k;                       \
+        QN_REAL *dst = stage + off;                                                            \
+        for (i = 0; i + QN_V_GROUP <= n; i += QN_V_GROUP) {                                    \
+            for (k = 0; k < QN_V_GROUP; k += QN_W)                                             \
+                BLOCK_CALL;                                                                    \
+            QN_V(stream_lines)(out, i * NO, stage, off, QN_V_GROUP * NO);                      \
+        }                                                                                      \
+        QN_V(copy_out)(out + (i * NO - off), stage, off);                                      \
+        V_STREAM_FENCE();                                                                      \
+        return i;                                                                              \
+    }
+#define QN_V_STREAMING_START(NAME, ARGS, NO)                                                   \
+    (QN_V_STREAMS(out, n, NO) ? QN_V(NAME##_groups) ARGS : 0)
+#else
+#define QN_V_STREAMING_FN(NAME, PARAMS, NO, BLOCK_CALL)
+#define QN_V_STREAMING_START(NAME, ARGS, NO) 0
+#endif
+#define QN_V_ORDINARY_FN(NAME, PARAMS, NO, BLOCK_CALL)
+#define QN_V_ORDINARY_START(NAME, ARGS, NO) 0
+
+/* one input of NI reals, one output of NO reals per element; STREAM: QN_V_STREAMING or
+ * QN_V_ORDINARY */
+#define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_, STREAM)                                           \
+    STREAM##_FN(NAME, (const QN_REAL *in, QN_REAL *out, size_t n), NO_,                        \
+                BLOCK(in + (i + k) * NI_, dst + k * NO_))                                      \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *out, size_t n)                       \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL tin[QN_W * NI], tout[QN_W * NO];                                               \
-        size_t i = 0, k;                                                                       \
+        size_t i = STREAM##_START(NAME, (in, out, n), NO), k;                                  \
+        in += i * NI, out += i * NO, n -= i, i = 0; /* loops from 0: AVX2 quat_to_dcm 4% */   \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(in + i * NI, out + i * NO);                                                  \
         if (i < n) {                                                                           \
@@ -445,18 +550,23 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         }                                                                                      \
     }
 
-QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3)
-QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4)
-QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9)
-QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4)
+/* streaming where it measured faster (quatnav.h); the others are bound by their arithmetic
+ * or write less than they read */
+QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3, QN_V_ORDINARY)
+QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4, QN_V_ORDINARY)
+QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9, QN_V_STREAMING)
+QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4, QN_V_ORDINARY)
 
 /* two inputs of 4 and NI reals, an output of NO reals per element */
-#define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_)                                                   \
+#define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_, STREAM)                                           \
+    STREAM##_FN(NAME, (const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n), NO_,       \
+                BLOCK(a + (i + k) * 4, b + (i + k) * NI_, dst + k * NO_))                      \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
     {                                                                                          \
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL ta[QN_W * 4], tb[QN_W * NI], tout[QN_W * NO];                                  \
-        size_t i = 0, k;                                                                       \
+        size_t i = STREAM##_START(NAME, (a, b, out, n), NO), k;                                \
+        a += i * 4, b += i * NI, out += i * NO, n -= i, i = 0;                                 \
         for (; i + QN_W <= n; i += QN_W)                                                       \
             BLOCK(a + i * 4, b + i * NI, out + i * NO);                                        \
         if (i < n) {                                                                           \
@@ -479,9 +589,9 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
     QN_V(rotate_block)(q, v, out, 0);
 }
 
-QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
-QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
-QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
+QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4, QN_V_STREAMING)
+QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3, QN_V_ORDINARY)
+QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3, QN_V_ORDINARY)
 
 #undef QN_VC
 #undef QN_V_PIO2_1
@@ -494,8 +604,9 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 #undef QN_V_COUNT
 #undef QN_V_PIO2_H
 #undef QN_V_PIO2_T
-#undef QN_V_PI_H
-#undef QN_V_PI_T
+#undef QN_V_STORE9
+#undef QN_V_X_POSITIVE
+#undef QN_V_BOUNDED
 #undef QN_V_OFF_RANGE
 #undef QN_V_FIX_IN
 #undef QN_V_FIX_OUT
@@ -505,6 +616,15 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
+#undef QN_V_STREAMING_FN
+#undef QN_V_STREAMING_START
+#undef QN_V_ORDINARY_FN
+#undef QN_V_ORDINARY_START
+#ifdef V_STREAM
+#undef QN_V_LINE
+#undef QN_V_GROUP
+#undef QN_V_STREAMS
+#endif
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V
@@ -531,6 +651,9 @@ QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 #undef V_GT
 #undef V_LE
 #undef V_LOADU
+#undef V_LOAD
+#undef V_STREAM
+#undef V_STREAM_FENCE
 #undef V_LT
 #undef V_MASKED
 #undef V_MAX
