@@ -101,16 +101,21 @@ test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitud
 
 # libFuzzer on the stream parser under ASan+UBSan, from the committed corpus (c/fuzz/corpus);
 # needs clang (Debian package clang), which .ci/run installs. FUZZ_SECONDS=600 for a longer run.
+# Then a quarter as long on the portable line scan (QN_NO_SIMD), from the corpus grown so far.
 FUZZ_SECONDS ?= 60
 CLANG ?= clang
+FUZZ_FLAGS = -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Ic/include
 fuzz:
 	@if command -v $(CLANG) >/dev/null 2>&1; then \
 	    mkdir -p $(BUILD)/fuzz-corpus && \
-	    $(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Ic/include \
-	        c/fuzz/fuzz_vn.c c/src/vn_protocol.c -o $(BUILD)/fuzz_vn && \
-	    { $(BUILD)/fuzz_vn -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
-	        $(BUILD)/fuzz-corpus c/fuzz/corpus > $(BUILD)/fuzz.log 2>&1; rc=$$?; \
-	      tail -3 $(BUILD)/fuzz.log; exit $$rc; }; \
+	    $(CLANG) $(FUZZ_FLAGS) c/fuzz/fuzz_vn.c c/src/vn_protocol.c -o $(BUILD)/fuzz_vn && \
+	    $(CLANG) $(FUZZ_FLAGS) -DQN_NO_SIMD c/fuzz/fuzz_vn.c c/src/vn_protocol.c \
+	        -o $(BUILD)/fuzz_vn_portable && \
+	    for f in fuzz_vn:$(FUZZ_SECONDS) fuzz_vn_portable:$$(( $(FUZZ_SECONDS) / 4 )); do \
+	        $(BUILD)/$${f%%:*} -max_total_time=$${f##*:} -max_len=4096 -timeout=10 \
+	            $(BUILD)/fuzz-corpus c/fuzz/corpus > $(BUILD)/fuzz.log 2>&1; rc=$$?; \
+	        echo "$${f%%:*}:"; tail -3 $(BUILD)/fuzz.log; [ $$rc -eq 0 ] || exit $$rc; \
+	    done; \
 	else echo "fuzz: $(CLANG) not found (Debian package clang); the fuzzing step is skipped"; fi
 
 test-py: venv lint
