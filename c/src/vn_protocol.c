@@ -279,15 +279,17 @@ static int line_byte(unsigned char c)
     return c >= ' ' && c <= '~' && c != '$';
 }
 
+/*
+ * scan_line's bulk, a word at a time: from text[1], the index of the first byte
+ * that cannot be in the line or is '*' (or where less than a word is left),
+ * with *acc the XOR of the bytes before it in 8-byte lanes. 16 bytes at a time
+ * with SSE2 (every x86-64 has it); elsewhere, or with -DQN_NO_SIMD (which the C
+ * tests and the fuzzer build too), 8 at a time in portable C.
+ */
 #if defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QN_NO_SIMD)
 #include <emmintrin.h>
-#define SCAN_16 1
 
-/* scan_line's loop 16 bytes at a time with SSE2 (every x86-64 has it): from
- * text[1], the index of the first byte that cannot be in the line or '*' (or
- * where fewer than 16 bytes are left), with *acc the XOR of the bytes before it
- * in 8-byte lanes, as the loop of special_bytes leaves it */
-static size_t scan_16(const unsigned char *text, size_t n, unsigned long long *acc)
+static size_t scan_words(const unsigned char *text, size_t n, unsigned long long *acc)
 {
     const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m128i x = _mm_setzero_si128();
@@ -325,28 +327,31 @@ static unsigned long long special_bytes(unsigned long long w)
             ~((v ^ BYTES('*')) + BYTES(0x7F))) &
            BYTES(0x80);
 }
+
+static size_t scan_words(const unsigned char *text, size_t n, unsigned long long *acc)
+{
+    unsigned long long w, x = 0;
+    size_t i = 1;
+    for (; i + 8 <= n; i += 8) {
+        memcpy(&w, text + i, 8);
+        if (special_bytes(w))
+            break;
+        x ^= w;
+    }
+    *acc = x;
+    return i;
+}
 #endif
 
 /* How far a line from text[0] == '$' can go in text[0..n): the index of the
  * first byte that cannot be in it (a control byte, a byte above '~' or another
  * '$'), or n. *star is the first '*' before that (or that index), and *x the
  * XOR of the bytes text[1..star). The line is read once for its end and its
- * checksum, mostly 16 (SSE2) or 8 bytes at a time. */
+ * checksum, mostly a word at a time. */
 static size_t scan_line(const unsigned char *text, size_t n, size_t *star, unsigned *x)
 {
-    unsigned long long acc = 0;
-    size_t i = 1;
-#ifdef SCAN_16
-    i = scan_16(text, n, &acc);
-#else
-    unsigned long long w;
-    for (; i + 8 <= n; i += 8) {
-        memcpy(&w, text + i, 8);
-        if (special_bytes(w))
-            break;
-        acc ^= w;
-    }
-#endif
+    unsigned long long acc;
+    size_t i = scan_words(text, n, &acc);
     for (; i < n && line_byte(text[i]) && text[i] != '*'; i++)
         acc ^= text[i];
     *star = i;
