@@ -34,24 +34,10 @@
 #define M_BITS _mm256_movemask_pd
 #endif
 
-#define V_LOADU(p) QN_VP(loadu)(p)
-#define V_STOREU(p, v) QN_VP(storeu)(p, v)
-#define V_LOAD(p) QN_VP(load)(p) /* p aligned to the vector */
-#define V_STREAM(p, v) QN_VP(stream)(p, v) /* non-temporal; p aligned to the vector */
-#define V_STREAM_FENCE() _mm_sfence()
-#define V_ADD(a, b) QN_VP(add)(a, b)
-#define V_SUB(a, b) QN_VP(sub)(a, b)
-#define V_MUL(a, b) QN_VP(mul)(a, b)
-#define V_DIV(a, b) QN_VP(div)(a, b)
-#define V_SQRT(a) QN_VP(sqrt)(a)
-#define V_FMA(a, b, c) QN_VP(fmadd)(a, b, c)   /* a b + c, rounded once */
-#define V_FNMA(a, b, c) QN_VP(fnmadd)(a, b, c) /* c - a b, rounded once */
-#define V_FMS(a, b, c) QN_VP(fmsub)(a, b, c)   /* a b - c, rounded once */
+#include "simd_x86.h" /* the operations every x86 backend spells alike */
 #define V_ROUND(a) QN_VP(round)(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
 #define V_FLOOR(a) QN_VP(floor)(a)
 #define QN_VSIGN V_SET(-(QN_REAL)0)
-#define V_MIN(a, b) QN_VP(min)(a, b) /* b if either is NaN */
-#define V_MAX(a, b) QN_VP(max)(a, b) /* b if either is NaN */
 #define V_ABS(a) QN_VP(andnot)(QN_VSIGN, a)
 #define V_COPYSIGN(mag, s) QN_VP(or)(V_ABS(mag), QN_VP(and)(QN_VSIGN, s))
 #define V_NEG_IF(m, a) QN_VP(xor)(a, QN_VP(and)(m, QN_VSIGN)) /* -a where m */
@@ -68,7 +54,6 @@
 #define M_AND(a, b) QN_VP(and)(a, b)
 #define M_OR(a, b) QN_VP(or)(a, b)
 #define M_XOR(a, b) QN_VP(xor)(a, b)
-#define M_ALL_BITS ((1 << QN_W) - 1)
 
 /* Structures in memory (AoS) to one vector per component (SoA) and back: W
  * elements of 4 components (quaternions), or of 3 components every s reals

@@ -50,23 +50,9 @@
 #define QN_VHW (QN_W / 2) /* elements in a half */
 
 #define V_SET(c) QN_VP(set1)(c)
-#define V_LOADU(p) QN_VP(loadu)(p)
-#define V_STOREU(p, v) QN_VP(storeu)(p, v)
-#define V_LOAD(p) QN_VP(load)(p) /* p aligned to the vector */
-#define V_STREAM(p, v) QN_VP(stream)(p, v) /* non-temporal; p aligned to the vector */
-#define V_STREAM_FENCE() _mm_sfence()
-#define V_ADD(a, b) QN_VP(add)(a, b)
-#define V_SUB(a, b) QN_VP(sub)(a, b)
-#define V_MUL(a, b) QN_VP(mul)(a, b)
-#define V_DIV(a, b) QN_VP(div)(a, b)
-#define V_SQRT(a) QN_VP(sqrt)(a)
-#define V_FMA(a, b, c) QN_VP(fmadd)(a, b, c)   /* a b + c, rounded once */
-#define V_FNMA(a, b, c) QN_VP(fnmadd)(a, b, c) /* c - a b, rounded once */
-#define V_FMS(a, b, c) QN_VP(fmsub)(a, b, c)   /* a b - c, rounded once */
+#include "simd_x86.h" /* the operations every x86 backend spells alike */
 #define V_ROUND(a) QN_VP(roundscale)(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
 #define V_FLOOR(a) QN_VP(roundscale)(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)
-#define V_MIN(a, b) QN_VP(min)(a, b) /* b if either is NaN */
-#define V_MAX(a, b) QN_VP(max)(a, b) /* b if either is NaN */
 #define V_ABS(a) QN_VP(abs)(a)
 #define V_COPYSIGN(mag, s)                                                                     \
     QN_VCAST_R(_mm512_or_si512(_mm512_andnot_si512(QN_VSIGNBITS, QN_VCAST_I(mag)),            \
@@ -83,7 +69,6 @@
 #define M_OR(a, b) ((VM)((a) | (b)))
 #define M_XOR(a, b) ((VM)((a) ^ (b)))
 #define M_BITS(m) ((int)(m))
-#define M_ALL_BITS ((1 << QN_W) - 1)
 
 /* lane i of the result is lane i + 1 of a (the last lane: any) */
 #if QN_IS_FLOAT
