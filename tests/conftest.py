@@ -7,11 +7,13 @@ v_body = C @ v_ref, yaw-pitch-roll 3-2-1.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+import quatnav as qn
 
 #: Environment variable naming a folder laid out like shared/data/vectornav.
 VECTORNAV_ENV = "QUATNAV_VECTORNAV_DATA"
@@ -88,3 +90,10 @@ def vectornav_dir() -> Path:
     if not path.is_dir():
         pytest.skip(f"{VECTORNAV_ENV}={value!r} is not a directory")
     return path
+
+
+@pytest.fixture
+def threads() -> Iterator[Callable[[int], None]]:
+    """quatnav.set_num_threads, with the default restored after the test."""
+    yield qn.set_num_threads
+    qn.set_num_threads(None)

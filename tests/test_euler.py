@@ -1,4 +1,5 @@
-"""Euler sequences, MRP and Gibbs vectors: cross-checks against scipy, identities, edge cases.
+"""Tests of quatnav._euler: Euler sequences, MRP and Gibbs vectors, against scipy,
+identities and edge cases.
 
 scipy's ``Rotation.from_quat(q)`` (active, body to reference) is the same attitude as
 quatnav's q, so for each of the 24 sequences
@@ -17,7 +18,15 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from helpers import unit
+from helpers import (
+    DTYPES,
+    EPS32,
+    K32,
+    flat_tol,
+    scipy_euler,
+    scipy_matrix_of_euler,
+    unit,
+)
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -26,18 +35,10 @@ from scipy.spatial.transform import Rotation
 import quatnav as qn
 
 N = 100_000
-DTYPES = [np.float64, np.float32]
-TOL64 = 1e-12
-EPS32 = float(np.finfo(np.float32).eps)
-K32 = 8  # float32 roundings allowed per conversion
 # scipy sets the third angle to 0 within ~1e-7 rad of the lock; compare matrices there
 SCIPY_BAND = 1e-6
 INTRINSIC = [a + b + c for a in "XYZ" for b in "XYZ" for c in "XYZ" if a != b and b != c]
 SEQS = INTRINSIC + [s.lower() for s in INTRINSIC]
-
-
-def flat_tol(dtype: type) -> float:
-    return TOL64 if dtype == np.float64 else K32 * EPS32
 
 
 def is_proper(seq: str) -> bool:
@@ -51,16 +52,6 @@ def lock_values(seq: str) -> tuple[float, float]:
 def lock_distance(seq: str, mid: np.ndarray) -> np.ndarray:
     """Distance of the middle angle to +-pi/2 (Tait-Bryan) or to 0, pi (proper)."""
     return np.minimum(mid, np.pi - mid) if is_proper(seq) else np.pi / 2 - np.abs(mid)
-
-
-def scipy_euler(q: np.ndarray, seq: str) -> np.ndarray:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # scipy's gimbal-lock notice
-        return Rotation.from_quat(np.asarray(q, np.float64)).as_euler(seq)
-
-
-def scipy_matrix_of_euler(angles: np.ndarray, seq: str) -> np.ndarray:
-    return Rotation.from_euler(seq, np.asarray(angles, np.float64)).as_matrix()
 
 
 def euler_tolerance(dtype: type, seq: str, mid: np.ndarray) -> np.ndarray:
@@ -332,43 +323,6 @@ def test_bad_sequence_is_a_value_error(seq: object) -> None:
     ):
         with pytest.raises(ValueError, match="upper case for an intrinsic sequence"):
             call()
-
-
-@pytest.mark.parametrize("dtype", DTYPES)
-def test_gufunc_contract(dtype: type, random_quats: Callable[..., np.ndarray]) -> None:
-    """Leading shapes, out=, non-contiguous input, dtype kept, invalid rows NaN, no warning."""
-    q = random_quats(24, dtype).reshape(2, 3, 4, 4)
-    flat = q.reshape(-1, 4)
-    for seq in ("XYZ", "zxz"):
-        got = qn.quat_to_euler(q, seq)
-        assert got.shape == (2, 3, 4, 3) and got.dtype == dtype
-        assert np.array_equal(got.reshape(-1, 3), qn.quat_to_euler(flat, seq))
-        out = np.empty((2, 3, 4, 3), dtype)
-        assert qn.quat_to_euler(q, seq, out=out) is out
-        strided = np.asfortranarray(flat)[::2]
-        assert np.array_equal(qn.quat_to_euler(strided, seq), qn.quat_to_euler(flat[::2], seq))
-        back = qn.euler_to_quat(got, seq)
-        assert back.shape == (2, 3, 4, 4) and back.dtype == dtype
-    for fn, width in ((qn.quat_to_mrp, 3), (qn.quat_to_gibbs, 3)):
-        r = fn(q)
-        assert r.shape == (2, 3, 4, width) and r.dtype == dtype
-    bad = flat.copy()
-    bad[[1, 5, 9]] = [[0, 0, 0, 0], [np.nan, 0, 0, 1], [np.inf, 0, 0, 1]]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        for fn in (
-            lambda x: qn.quat_to_euler(x, "ZXZ"),
-            lambda x: qn.quat_to_euler(x, "xzy"),
-            qn.quat_to_mrp,
-            qn.quat_to_gibbs,
-        ):
-            r, ref = fn(bad), fn(flat)
-            assert np.all(np.isnan(r[[1, 5, 9]]))
-            keep = np.setdiff1d(np.arange(24), [1, 5, 9])
-            assert np.array_equal(r[keep], ref[keep])
-        for fn in (lambda a: qn.euler_to_quat(a, "YXY"), qn.mrp_to_quat, qn.gibbs_to_quat):
-            r = fn(np.array([[0, 0, 0], [np.nan, 0, 0]], dtype))
-            assert r.dtype == dtype and np.all(np.isnan(r[1])) and not np.isnan(r[0]).any()
 
 
 # --- MRP ----------------------------------------------------------------------------------------

@@ -22,6 +22,7 @@ import pyquaternion
 import pytest
 import quaternion as npq
 import transforms3d
+from helpers import reference_tf2_rpy_quat
 from scipy.spatial.transform import Rotation
 
 import quatnav as qn
@@ -240,23 +241,6 @@ def test_transforms3d_physical_attitude(quat_sign_err: Callable) -> None:
 ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 #: FLU coordinates from FRD ones (REP 103 body: x forward, y left, z up).
 FLU_FROM_FRD = np.diag([1.0, -1.0, -1.0])
-
-
-def reference_tf2_rpy_quat(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """[x, y, z, w] of tf2's setRPY: fixed axes, roll about X, then pitch about Y, then yaw
-    about Z (REP 103), i.e. Rz(yaw) Ry(pitch) Rx(roll) acting on base_link vectors; written
-    from that definition as the Hamilton product of the three axis quaternions."""
-
-    def axis_quat(axis: int, angle: float) -> np.ndarray:
-        q = np.zeros(4)
-        q[axis], q[3] = np.sin(angle / 2), np.cos(angle / 2)
-        return q
-
-    def hamilton(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        av, aw, bv, bw = a[:3], a[3], b[:3], b[3]
-        return np.append(aw * bv + bw * av + np.cross(av, bv), aw * bw - av @ bv)
-
-    return hamilton(hamilton(axis_quat(2, yaw), axis_quat(1, pitch)), axis_quat(0, roll))
 
 
 def test_ros_physical_attitude(quat_sign_err: Callable) -> None:

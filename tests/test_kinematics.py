@@ -1,4 +1,4 @@
-"""Kinematics of issue 3: body_rate, propagate, integrate, apply_delta_theta, resample.
+"""Tests of quatnav._kinematics: body_rate, propagate, integrate, apply_delta_theta, resample.
 
 The accuracy test is coning motion. With cone half-angle α, rate Ω, a = sin(α/2),
 b = cos(α/2), the attitude
@@ -28,16 +28,16 @@ Error orders measured here (α = 10°, 2 Hz, 10 s; printed by the tests, see -s)
   ×16 per halving of h.
 - Delta-theta: the classic two-sample correction φ_k = Δθ_k + (1/12) Δθ_{k-1} × Δθ_k
   (first sample uncorrected) leaves a one-time error sin²α (Ωh)³/12 from the first
-  sample plus a drift sin²α (Ωh)⁵/60 per step: 2.1e-5 rad at h = 0.01 s, above the
-  issue's 2e-6. quatnav uses Ignagni's optimized correction from two previous
+  sample plus a drift sin²α (Ωh)⁵/60 per step: 2.1e-5 rad at h = 0.01 s, above BOUND
+  (2e-6). quatnav uses Ignagni's optimized correction from two previous
   increments (documented in apply_delta_theta), whose drift is negligible; what remains
   is the transverse per-step error of any correction of second order in Δθ, O(h⁴) per
   step, which rotates with the cone and so sums to a bounded oscillation of O(h³): the
   error falls ×8 per halving of h (third order). The plain sum of rotation vectors
   drifts by (1/12) sin²α (Ωh)³ per step: second order.
 
-Functions named ``reference_*`` are test-only implementations written from the
-definitions and the documented algorithms, not the library's code.
+The coning motion and the ``reference_*`` functions (test-only implementations written
+from the definitions and the documented algorithms) are in helpers.py.
 """
 
 from __future__ import annotations
@@ -47,136 +47,44 @@ from typing import Any
 
 import numpy as np
 import pytest
-from helpers import cast, eps, f64, reference_angle, reference_compose, unit
-from hypothesis import example, given, settings
+from helpers import (
+    ALPHA,
+    BIG_OMEGA,
+    DTYPES,
+    FAST,
+    IDENTITY,
+    K,
+    cast,
+    coning_dtheta,
+    coning_omega,
+    coning_q,
+    coning_qdot,
+    eps,
+    f64,
+    omegas,
+    quats,
+    reference_angle,
+    reference_body_rate,
+    reference_compose,
+    reference_integrate,
+    reference_rk4_step,
+    reference_rotvec,
+    unit,
+    with_edges,
+)
+from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation, Slerp
 
 import quatnav as qn
 
-DTYPES = [np.float64, np.float32]
-K = 8  # roundings allowed per operation, in units of eps(dtype)
-FAST = settings(max_examples=100, deadline=None)
-IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
-
-# The coning test of issue 3.
-ALPHA = np.radians(10.0)
-BIG_OMEGA = 2 * np.pi * 2.0
 DURATION = 10.0
 BOUND = 2e-6  # rad, for RK4 and coning-corrected delta-theta at dt = 0.01 s
 
 
-# --- coning motion -----------------------------------------------------------
-
-
-def coning_q(t: np.ndarray, alpha: float = ALPHA, rate: float = BIG_OMEGA) -> np.ndarray:
-    a, b = np.sin(alpha / 2), np.cos(alpha / 2)
-    t = f64(t)
-    return np.stack([0 * t, a * np.cos(rate * t), a * np.sin(rate * t), b + 0 * t], axis=-1)
-
-
-def coning_qdot(t: np.ndarray, alpha: float = ALPHA, rate: float = BIG_OMEGA) -> np.ndarray:
-    a = np.sin(alpha / 2)
-    t = f64(t)
-    return np.stack(
-        [0 * t, -a * rate * np.sin(rate * t), a * rate * np.cos(rate * t), 0 * t], axis=-1
-    )
-
-
-def coning_omega(t: np.ndarray, alpha: float = ALPHA, rate: float = BIG_OMEGA) -> np.ndarray:
-    t = f64(t)
-    return np.stack(
-        [
-            -2 * rate * np.sin(alpha / 2) ** 2 + 0 * t,
-            -rate * np.sin(alpha) * np.sin(rate * t),
-            rate * np.sin(alpha) * np.cos(rate * t),
-        ],
-        axis=-1,
-    )
-
-
-def coning_dtheta(t1: np.ndarray, t2: np.ndarray, alpha: float = ALPHA, rate: float = BIG_OMEGA):
-    t1, t2 = f64(t1), f64(t2)
-    return np.stack(
-        [
-            -2 * rate * np.sin(alpha / 2) ** 2 * (t2 - t1),
-            np.sin(alpha) * (np.cos(rate * t2) - np.cos(rate * t1)),
-            np.sin(alpha) * (np.sin(rate * t2) - np.sin(rate * t1)),
-        ],
-        axis=-1,
-    )
-
-
 def coning_grid(dt: float) -> np.ndarray:
     return np.arange(round(DURATION / dt) + 1) * dt
-
-
-# --- independent test-only references ----------------------------------------
-
-
-def reference_rotvec(r: np.ndarray) -> np.ndarray:
-    """[e sin(θ/2), cos(θ/2)] for r = θ e (identity for r = 0)."""
-    r = f64(r)
-    theta = np.linalg.norm(r, axis=-1, keepdims=True)
-    safe = np.where(theta > 0, theta, 1.0)
-    scale = np.where(theta > 0, np.sin(theta / 2) / safe, 0.5)
-    return np.concatenate([r * scale, np.cos(theta / 2)], axis=-1)
-
-
-def reference_quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """AN002 §5: q̇ = ½ Ξ(q) ω, Ξ = [[w I + [v×]], [-vᵀ]] (so q̇_v = ½ (w ω - ω × v))."""
-    q, omega = f64(q), f64(omega)
-    v, w = q[..., :3], q[..., 3:]
-    return 0.5 * np.concatenate(
-        [w * omega - np.cross(omega, v), -np.sum(v * omega, axis=-1, keepdims=True)], axis=-1
-    )
-
-
-def reference_body_rate(q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
-    """ω = 2 Ξ(q)ᵀ q̇ / |q|² = 2 (w q̇_v - q̇_w v - v × q̇_v) / |q|²."""
-    q, d = f64(q), f64(qdot)
-    v, w, dv, dw = q[..., :3], q[..., 3:], d[..., :3], d[..., 3:]
-    return 2 * (w * dv - dw * v - np.cross(v, dv)) / np.sum(q * q, axis=-1, keepdims=True)
-
-
-def reference_rk4_step(q, w0, w_mid, w1, h):
-    """One classical RK4 step of q̇ = quat_rate(q, ω(t)), then normalized."""
-    k1 = reference_quat_rate(q, w0)
-    k2 = reference_quat_rate(q + h / 2 * k1, w_mid)
-    k3 = reference_quat_rate(q + h / 2 * k2, w_mid)
-    k4 = reference_quat_rate(q + h * k3, w1)
-    return unit(q + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4))
-
-
-def reference_mid_rate(t: np.ndarray, omega: np.ndarray, k: int, points: int) -> np.ndarray:
-    """Rate at the middle of [t_k, t_k+1] from the Lagrange polynomial through `points`
-    samples centred on the interval, shifted inward at the ends (fewer if the series is
-    shorter)."""
-    n = len(t)
-    points = min(points, n)
-    start = min(max(k - (points // 2 - 1), 0), n - points)
-    nodes = t[start : start + points]
-    x = 0.5 * (t[k] + t[k + 1])
-    weights = np.array(
-        [
-            np.prod([(x - nodes[m]) / (nodes[i] - nodes[m]) for m in range(points) if m != i])
-            for i in range(points)
-        ]
-    )
-    return weights @ omega[start : start + points]
-
-
-def reference_integrate(q0, omega, t, points: int = 6) -> np.ndarray:
-    """integrate()'s documented algorithm: RK4 per interval, mid-step rate from the
-    polynomial through `points` samples (6: the quintic of the docstring)."""
-    q = unit(q0)
-    out = [q]
-    for k in range(len(t) - 1):
-        mid = reference_mid_rate(t, omega, k, points)
-        q = reference_rk4_step(q, omega[k], mid, omega[k + 1], t[k + 1] - t[k])
-        out.append(q)
-    return np.array(out)
 
 
 def rk4_fine(q: np.ndarray, omega: np.ndarray, dt: float, steps: int) -> np.ndarray:
@@ -194,9 +102,6 @@ def rk4_fine(q: np.ndarray, omega: np.ndarray, dt: float, steps: int) -> np.ndar
 
 # --- strategies and named cases ------------------------------------------------
 
-finite = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False, width=64)
-quats = arrays(np.float64, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 1e-3)
-omegas = arrays(np.float64, 3, elements=st.floats(-20.0, 20.0, width=64))
 steps = st.floats(-0.1, 0.1)
 
 EDGE = {
@@ -206,15 +111,6 @@ EDGE = {
     "zero rate, non-unit": (1e3 * np.array([0.1, -0.2, 0.3, 0.9]), np.zeros(3)),
     "tiny rate 1e-10": (np.array([0.1, 0.2, -0.3, -0.9]), np.array([1e-10, 0.0, -1e-10])),
 }
-
-
-def with_edges(**fixed: Any) -> Callable:
-    def deco(f: Callable) -> Callable:
-        for label, (q, w) in EDGE.items():
-            f = example(q=q, omega=w, **fixed).via(label)(f)
-        return f
-
-    return deco
 
 
 def test_coning_motion_is_consistent() -> None:
@@ -239,7 +135,7 @@ def test_coning_motion_is_consistent() -> None:
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(q=quats, omega=omegas)
-@with_edges()
+@with_edges(("q", "omega"), EDGE)
 @FAST
 def test_body_rate_inverts_quat_rate(dtype: type, q: np.ndarray, omega: np.ndarray) -> None:
     """body_rate(q, quat_rate(q, ω)) == ω for any non-zero q (quat_rate is linear in q)."""
@@ -275,7 +171,7 @@ def test_body_rate_named() -> None:
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(q=quats, omega=omegas, dt=steps)
-@with_edges(dt=0.01)
+@with_edges(("q", "omega"), EDGE, dt=0.01)
 @FAST
 def test_propagate_exp_is_the_exponential_step(
     dtype: type, q: np.ndarray, omega: np.ndarray, dt: float, quat_sign_err: Callable
@@ -311,7 +207,7 @@ def test_propagate_exp_matches_fine_integration(seed: int) -> None:
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(q=quats, omega=omegas, dt=steps)
-@with_edges(dt=0.02)
+@with_edges(("q", "omega"), EDGE, dt=0.02)
 @FAST
 def test_propagate_rk4(dtype: type, q: np.ndarray, omega: np.ndarray, dt: float) -> None:
     """One classical RK4 step of AN002 §5, normalized. At a constant rate it rotates about
@@ -390,7 +286,7 @@ def integrate_coning_error(dt: float, **kw: Any) -> float:
 
 
 def test_integrate_coning_accuracy() -> None:
-    """Issue 3: 10° cone at 2 Hz, 10 s sampled at 100 Hz: RK4 within 2e-6 rad."""
+    """A 10° cone at 2 Hz, 10 s sampled at 100 Hz: RK4 within 2e-6 rad."""
     err = integrate_coning_error(0.01)
     print(f"\nintegrate (RK4), coning, dt = 0.01 s: max error {err:.3e} rad")
     assert err <= BOUND
@@ -494,7 +390,7 @@ def delta_theta_coning_error(dt: float, coning: bool = True) -> float:
 
 
 def test_delta_theta_coning_accuracy() -> None:
-    """Issue 3: the coning-corrected delta-theta integration within 2e-6 rad."""
+    """The coning-corrected delta-theta integration within 2e-6 rad."""
     err = delta_theta_coning_error(0.01)
     print(f"\napply_delta_theta (coning), dt = 0.01 s: max error {err:.3e} rad")
     assert err <= BOUND

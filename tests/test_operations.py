@@ -1,12 +1,12 @@
-"""Operations of issue 3: compose, invert, normalize, rotate vectors, rotation vectors,
-distance, slerp, mean, vector alignment (Wahba) and random attitudes.
+"""Tests of quatnav._operations: compose, invert, normalize, rotate vectors, rotation
+vectors, distance, slerp, mean, vector alignment (Wahba) and random attitudes.
 
 Each function is checked against its defining identity (docs/CONVENTIONS.md), against an
 independent oracle and on named edge cases (identity, 180°, p = ±q, tiny angles, non-unit
 inputs), in float64 and float32. The oracles are scipy.spatial.transform (scalar last, but
 its matrix maps body to reference: quatnav's DCM is scipy's matrix transposed, so
-``multiply(p, q)`` is scipy's ``r(q) * r(p)``) and functions named ``reference_*``: test-only
-implementations written from the definitions, not the library's code.
+``multiply(p, q)`` is scipy's ``r(q) * r(p)``) and the ``reference_*`` functions of
+helpers.py. The gufunc contract is test_gufunc.py's.
 
 Tolerances are K * eps(dtype), relative to the natural scale of the result.
 """
@@ -15,33 +15,39 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pytest
 from helpers import (
+    DTYPES,
+    EDGE_QUATS,
+    FAST,
+    IDENTITY,
+    K,
+    axes,
     cast,
     eps,
     f64,
     norm,
+    quats,
+    reference_align,
     reference_angle,
+    reference_axis_angle,
     reference_compose,
-    reference_hamilton,
+    reference_dcm,
+    reference_mean,
+    reference_slerp,
     unit,
+    vectors,
+    with_edges,
 )
-from hypothesis import assume, example, given, settings
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
-from hypothesis.extra.numpy import arrays
 from scipy import stats
 from scipy.spatial.transform import Rotation, Slerp
 
 import quatnav as qn
-
-DTYPES = [np.float64, np.float32]
-K = 8  # roundings allowed per operation, in units of eps(dtype)
-FAST = settings(max_examples=100, deadline=None)
-IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 
 
 def assert_equal_up_to_sign(got: np.ndarray, expected: np.ndarray) -> None:
@@ -52,71 +58,9 @@ def assert_equal_up_to_sign(got: np.ndarray, expected: np.ndarray) -> None:
     assert np.all(plus | minus), f"got {got!r}, expected ±{expected!r} exactly"
 
 
-# --- independent test-only references -------------------------------------
-
-
-def reference_axis_angle(axis: Any, angle: float) -> np.ndarray:
-    """[e sin(angle/2), cos(angle/2)], e = axis/|axis| (AN002 §1)."""
-    e = unit(axis)
-    return np.append(e * np.sin(angle / 2), np.cos(angle / 2))
-
-
-def reference_dcm(q: np.ndarray) -> np.ndarray:
-    """C with v_body = C v_ref, from scipy's (active) matrix of q/|q|."""
-    return Rotation.from_quat(f64(q)).as_matrix().swapaxes(-1, -2)
-
-
-def reference_slerp(p: np.ndarray, q: np.ndarray, t: float) -> np.ndarray:
-    """p moved by the fraction t of the shortest rotation that takes it to q.
-
-    d = conj(p) q (Hamilton) with d_w >= 0, so q = p d = reference_compose(d, p) and
-    the result is p d^t (d^t: the same axis, t times the angle).
-    """
-    p, q = unit(p), unit(q)
-    d = reference_hamilton(p * np.array([-1.0, -1.0, -1.0, 1.0]), q)
-    if d[3] < 0:
-        d = -d
-    half = np.arctan2(np.linalg.norm(d[:3]), d[3])
-    if half == 0:
-        return p
-    axis = d[:3] / np.linalg.norm(d[:3])
-    return reference_hamilton(p, np.append(axis * np.sin(t * half), np.cos(t * half)))
-
-
-def reference_mean(q: np.ndarray, w: np.ndarray | None = None) -> tuple[np.ndarray, float]:
-    """Markley et al. 2007 with numpy's eigh: top eigenvector of sum w q q^T, and the gap."""
-    q = unit(q)
-    w = np.ones(len(q)) if w is None else f64(w)
-    M = np.einsum("i,ij,ik->jk", w, q, q)
-    vals, vecs = np.linalg.eigh(M)
-    top = vecs[:, -1]
-    return top * np.sign(top[3]), float(vals[-1] - vals[-2])
-
-
-def reference_align(v_ref: np.ndarray, v_body: np.ndarray, w: np.ndarray | None = None):
-    """Wahba by SVD (Markley 1988): C maximizing sum w b^T C r over rotations."""
-    r, b = unit(v_ref), unit(v_body)
-    w = np.ones(len(r)) if w is None else f64(w)
-    B = np.einsum("i,ij,ik->jk", w, b, r)
-    u, _, vt = np.linalg.svd(B)
-    C = u @ np.diag([1.0, 1.0, np.linalg.det(u) * np.linalg.det(vt)]) @ vt
-    return Rotation.from_matrix(C.T).as_quat()
-
-
 # --- named edge cases ------------------------------------------------------
 
 P0 = unit([0.3, -0.5, 0.1, 0.8])
-
-EDGE_QUATS: dict[str, np.ndarray] = {
-    "identity": IDENTITY,
-    "exactly 180 deg about x": np.array([1.0, 0.0, 0.0, 0.0]),
-    "exactly 180 deg oblique": np.array([0.0, 0.6, 0.8, 0.0]),
-    "w = 1e-12 (almost 180 deg)": np.array([0.6, 0.0, 0.8, 1e-12]),
-    "1e-10 rad rotation": reference_axis_angle([1, 2, 3], 1e-10),
-    "negative scalar": np.array([0.1, 0.2, -0.3, -0.9]),
-    "non-unit x1e3": 1e3 * np.array([0.1, -0.2, 0.3, 0.9]),
-    "non-unit x1e-3": 1e-3 * np.array([0.1, -0.2, 0.3, 0.9]),
-}
 
 EDGE_PAIRS: dict[str, tuple[np.ndarray, np.ndarray]] = {
     "identity, identity": (IDENTITY, IDENTITY),
@@ -134,41 +78,12 @@ EDGE_PAIRS: dict[str, tuple[np.ndarray, np.ndarray]] = {
 }
 
 
-def with_edges(name: str, table: dict[str, np.ndarray], **fixed: Any) -> Callable:
-    """Attach every entry of `table` as a named hypothesis @example for `name`
-    (the other arguments given in `fixed`)."""
-
-    def deco(f: Callable) -> Callable:
-        for label, value in table.items():
-            f = example(**{name: value}, **fixed).via(label)(f)
-        return f
-
-    return deco
-
-
-def with_pairs(f: Callable | None = None, **fixed: Any) -> Callable:
-    """Attach every EDGE_PAIRS entry as a named @example(p=..., q=..., **fixed)."""
-
-    def deco(f: Callable) -> Callable:
-        for label, (p, q) in EDGE_PAIRS.items():
-            f = example(p=p, q=q, **fixed).via(label)(f)
-        return f
-
-    return deco if f is None else deco(f)
-
-
-finite = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False, width=64)
-quats = arrays(np.float64, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 1e-3)
-vectors = arrays(np.float64, 3, elements=st.floats(-100.0, 100.0, width=64))
-axes = arrays(np.float64, 3, elements=finite).filter(lambda e: np.linalg.norm(e) > 1e-3)
-
-
 # --- multiply, conjugate ---------------------------------------------------
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(p=quats, q=quats)
-@with_pairs
+@with_edges(("p", "q"), EDGE_PAIRS)
 @FAST
 def test_multiply_composes_dcms(dtype: type, p: np.ndarray, q: np.ndarray) -> None:
     """quat_to_dcm(multiply(p, q)) == quat_to_dcm(p) @ quat_to_dcm(q); no normalization."""
@@ -463,7 +378,7 @@ def test_rotvec_zero_is_identity(dtype: type) -> None:
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(p=quats, q=quats)
-@with_pairs
+@with_edges(("p", "q"), EDGE_PAIRS)
 @FAST
 def test_angle_between(dtype: type, p: np.ndarray, q: np.ndarray) -> None:
     """Angle of the relative attitude in [0, π]; symmetric, sign-independent,
@@ -524,7 +439,7 @@ def wrapped(angle: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(p=quats, q=quats)
-@with_pairs
+@with_edges(("p", "q"), EDGE_PAIRS)
 @FAST
 def test_slerp_endpoints_are_exact(dtype: type, p: np.ndarray, q: np.ndarray) -> None:
     p, q = cast(p, dtype), cast(q, dtype)
@@ -536,9 +451,9 @@ def test_slerp_endpoints_are_exact(dtype: type, p: np.ndarray, q: np.ndarray) ->
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @given(p=quats, q=quats, t=st.floats(-1.5, 2.5))
-@with_pairs(t=0.3)
-@with_pairs(t=-0.7)
-@with_pairs(t=2.0)
+@with_edges(("p", "q"), EDGE_PAIRS, t=0.3)
+@with_edges(("p", "q"), EDGE_PAIRS, t=-0.7)
+@with_edges(("p", "q"), EDGE_PAIRS, t=2.0)
 @example(p=P0, q=EDGE_PAIRS["1e-10 rad apart"][1], t=0.3).via("1e-10 rad apart, t = 0.3")
 @example(p=P0, q=EDGE_PAIRS["1e-10 rad apart"][1], t=-2.0).via("1e-10 rad apart, t = -2")
 @example(p=IDENTITY, q=reference_axis_angle([1, 1, 0], 1.0), t=3.0).via("t = 3")
@@ -900,73 +815,3 @@ def test_random_is_uniform() -> None:
         for comp in body.T:
             assert stats.kstest(comp, stats.uniform(-1, 2).cdf).pvalue > 1e-3
     np.testing.assert_allclose(q.T @ q / n, np.eye(4) / 4, rtol=0, atol=0.01)
-
-
-# --- gufunc contract of the new functions ----------------------------------
-
-
-@dataclass(frozen=True)
-class Spec:
-    name: str
-    inputs: tuple[str, ...]
-    output: tuple[int, ...]
-    kwargs: tuple[tuple[str, Any], ...] = ()
-
-    def __call__(self, *args: Any, **kw: Any) -> Any:
-        return getattr(qn, self.name)(*args, **dict(self.kwargs), **kw)
-
-
-SPECS = {
-    "multiply": Spec("multiply", ("quat", "quat"), (4,)),
-    "conjugate": Spec("conjugate", ("quat",), (4,)),
-    "normalize": Spec("normalize", ("quat",), (4,)),
-    "normalize_canonical": Spec("normalize", ("quat",), (4,), (("canonical", True),)),
-    "to_body": Spec("to_body", ("quat", "vec"), (3,)),
-    "to_ref": Spec("to_ref", ("quat", "vec"), (3,)),
-    "rotvec_to_quat": Spec("rotvec_to_quat", ("vec",), (4,)),
-    "quat_to_rotvec": Spec("quat_to_rotvec", ("quat",), (3,)),
-    "angle_between": Spec("angle_between", ("quat", "quat"), ()),
-    "slerp": Spec("slerp", ("quat", "quat", "scalar"), (4,)),
-}
-CORE = {"quat": (4,), "vec": (3,), "scalar": ()}
-
-
-def make_arg(kind: str, rng: np.random.Generator, lead: tuple[int, ...]) -> np.ndarray:
-    n = int(np.prod(lead))
-    if kind == "quat":
-        arr = unit(rng.standard_normal((n, 4))) * rng.uniform(0.5, 2, (n, 1))
-    elif kind == "vec":
-        arr = rng.uniform(-2, 2, (n, 3))
-    else:
-        arr = rng.uniform(-0.5, 1.5, n)
-    return arr.reshape(lead + CORE[kind])
-
-
-@pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("lead", [(), (5,), (2, 3)], ids=str)
-@pytest.mark.parametrize("name", list(SPECS))
-def test_gufunc_contract(name: str, lead: tuple, dtype: type, rng: np.random.Generator) -> None:
-    """Leading axes broadcast, each row is its own call, float32 stays float32, out= works."""
-    spec = SPECS[name]
-    args = [make_arg(kind, rng, lead).astype(dtype) for kind in spec.inputs]
-    got = spec(*args)
-    assert np.shape(got) == lead + spec.output
-    assert np.asarray(got).dtype == dtype
-    for idx in np.ndindex(*lead):
-        np.testing.assert_array_equal(np.asarray(got)[idx], spec(*(a[idx] for a in args)))
-    if lead:
-        out = np.full((*lead, *spec.output, 2), 7.0, dtype)[..., 0]  # strided
-        assert spec(*args, out=out) is out
-        np.testing.assert_array_equal(out, got)
-        strided = [np.repeat(a, 2, axis=0)[::2] for a in args]
-        np.testing.assert_array_equal(spec(*strided), got)
-
-
-def test_gufunc_broadcast_between_arguments(rng: np.random.Generator) -> None:
-    p = make_arg("quat", rng, (4, 1))
-    q = make_arg("quat", rng, (3,))
-    assert qn.multiply(p, q).shape == (4, 3, 4)
-    np.testing.assert_array_equal(qn.multiply(p, q)[2, 1], qn.multiply(p[2, 0], q[1]))
-    assert qn.to_body(q, make_arg("vec", rng, (4, 1))).shape == (4, 3, 3)
-    assert qn.angle_between(p, q).shape == (4, 3)
-    assert qn.slerp(p, q, 0.5).shape == (4, 3, 4)

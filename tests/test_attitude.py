@@ -1,135 +1,57 @@
-"""Property tests: round trips, defining identities and named edge cases.
+"""Tests of quatnav._attitude: the AN002 conversions between quaternion, yaw/pitch/roll,
+DCM and axis-angle, and the quaternion rate.
 
-Every property runs in float64 and float32; tolerances are K * eps(dtype),
-times 1/cos(pitch) where Euler angles are ill-conditioned. Functions named
-`reference_*` are independent test-only implementations straight from AN002
-(or from first principles); they are not the library's code.
+Each conversion is checked by its defining identities, round trips and named edge
+cases (hypothesis, float64 and float32, tolerances K * eps(dtype) times 1/cos(pitch)
+where Euler angles are ill-conditioned), against AN002's own formulas and scipy
+(helpers.reference_* and helpers.scipy_*), and against a real VN-310's own numbers.
+Accuracy against the mpmath tables is test_reference.py's; the gufunc contract
+(broadcasting, out=, layouts, dtypes) is test_gufunc.py's.
 """
 
 from __future__ import annotations
 
+import csv
 from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import cast, eps, f64, reference_hamilton, unit
-from hypothesis import assume, example, given, settings
+from helpers import (
+    DTYPES,
+    EDGE_QUATS,
+    EPS32,
+    FAST,
+    HALF_PI,
+    K32,
+    K,
+    axes,
+    cast,
+    cross_matrix,
+    eps,
+    f64,
+    flat_tol,
+    omegas,
+    quats,
+    reference_dcm,
+    reference_dcm_to_quat,
+    reference_elementary_dcm,
+    reference_exact_step,
+    reference_quat_rate,
+    reference_ypr,
+    scipy_dcm,
+    scipy_euler,
+    scipy_ypr,
+    unit,
+    with_edges,
+)
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
 
 import quatnav as qn
-
-DTYPES = [np.float64, np.float32]
-K = 8  # roundings allowed per conversion, in units of eps(dtype)
-FAST = settings(max_examples=120, deadline=None)
-HALF_PI = np.pi / 2
-
-
-# --- independent test-only references -------------------------------------
-
-
-def reference_exact_step(q: np.ndarray, omega: np.ndarray, t: float) -> np.ndarray:
-    """q(t) under a constant *body* rate: q(t) = q (x) exp(omega t / 2)."""
-    rate = np.linalg.norm(omega)
-    if rate == 0:
-        return q.copy()
-    half = 0.5 * rate * t
-    return reference_hamilton(q, np.append(omega / rate * np.sin(half), np.cos(half)))
-
-
-def reference_an002_dcm(q: np.ndarray) -> np.ndarray:
-    """AN002 section 3, term by term (q0..q3 = x, y, z, w), on q/|q|."""
-    q0, q1, q2, q3 = unit(q)
-    return np.array(
-        [
-            [q3**2 + q0**2 - q1**2 - q2**2, 2 * (q0 * q1 + q3 * q2), 2 * (q0 * q2 - q3 * q1)],
-            [2 * (q0 * q1 - q3 * q2), q3**2 - q0**2 + q1**2 - q2**2, 2 * (q1 * q2 + q3 * q0)],
-            [2 * (q0 * q2 + q3 * q1), 2 * (q1 * q2 - q3 * q0), q3**2 - q0**2 - q1**2 + q2**2],
-        ]
-    )
-
-
-def reference_an002_ypr(q: np.ndarray) -> np.ndarray:
-    """AN002 section 2 (tan^-1 read as the quadrant-correct atan2)."""
-    q0, q1, q2, q3 = unit(q)
-    yaw = np.arctan2(2 * (q0 * q1 + q3 * q2), q3**2 - q2**2 - q1**2 + q0**2)
-    pitch = np.arcsin(np.clip(-2 * (q0 * q2 - q1 * q3), -1, 1))
-    roll = np.arctan2(2 * (q1 * q2 + q0 * q3), q3**2 + q2**2 - q1**2 - q0**2)
-    return np.array([yaw, pitch, roll])
-
-
-def reference_an002_dcm_to_quat(C: np.ndarray) -> np.ndarray:
-    """AN002 section 4; only valid (well conditioned) for trace(C) > 0."""
-    q3 = 0.5 * np.sqrt(C[0, 0] + C[1, 1] + C[2, 2] + 1)
-    return np.array(
-        [
-            (C[1, 2] - C[2, 1]) / (4 * q3),
-            (C[2, 0] - C[0, 2]) / (4 * q3),
-            (C[0, 1] - C[1, 0]) / (4 * q3),
-            q3,
-        ]
-    )
-
-
-def reference_an002_quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """AN002 section 5: q_dot = 1/2 Xi(q) [0, w0, w1, w2]."""
-    q0, q1, q2, q3 = f64(q)
-    xi = np.array(
-        [
-            [q0, q3, -q2, q1],
-            [q1, q2, q3, -q0],
-            [q2, -q1, q0, q3],
-            [q3, -q0, -q1, -q2],
-        ]
-    )
-    return 0.5 * xi @ np.append(0.0, f64(omega))
-
-
-def reference_elementary_dcm(ypr: np.ndarray) -> np.ndarray:
-    """C = R1(roll) R2(pitch) R3(yaw), the frame rotations of AN002 section 3."""
-    yaw, pitch, roll = f64(ypr)
-
-    def frame(axis: int, a: float) -> np.ndarray:
-        i, j = (axis + 1) % 3, (axis + 2) % 3  # cyclic, so R2 gets -sin at [0, 2]
-        m = np.eye(3)
-        m[i, i] = m[j, j] = np.cos(a)
-        m[i, j], m[j, i] = np.sin(a), -np.sin(a)
-        return m
-
-    return frame(0, roll) @ frame(1, pitch) @ frame(2, yaw)
-
-
-def cross_matrix(w: np.ndarray) -> np.ndarray:
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-
-
-# --- named edge cases ------------------------------------------------------
-
-
-def _from_ypr(yaw: float, pitch: float, roll: float) -> np.ndarray:
-    return Rotation.from_euler("ZYX", [yaw, pitch, roll]).as_quat()
-
-
-EDGE_QUATS: dict[str, np.ndarray] = {
-    "identity": np.array([0.0, 0.0, 0.0, 1.0]),
-    "w = 1e-12 (almost 180 deg)": np.array([0.6, 0.0, 0.8, 1e-12]),
-    "exactly 180 deg about x": np.array([1.0, 0.0, 0.0, 0.0]),
-    "exactly 180 deg about z": np.array([0.0, 0.0, 1.0, 0.0]),
-    "exactly 180 deg about z, -0.0 scalar": np.array([0.0, 0.0, -1.0, -0.0]),
-    "exactly 180 deg oblique": np.array([0.0, 0.6, 0.8, 0.0]),
-    "1e-5 rad rotation": np.array([0.0, 0.6 * np.sin(5e-6), 0.8 * np.sin(5e-6), np.cos(5e-6)]),
-    "subnormal vector part (2e-323 rad)": np.array([5e-324, 5e-324, 5e-324, 1.0]),
-    "float32-subnormal vector part": np.array([1.4e-45, 1.4e-45, 1.4e-45, 1.0]),
-    "exact gimbal lock +90 (non-unit)": np.array([0.0, 1.0, 0.0, 1.0]),
-    "exact gimbal lock -90 (non-unit)": np.array([0.0, 1.0, 0.0, -1.0]),
-    "exact gimbal lock +90 with heading": np.array([-0.5, 0.5, 0.5, 0.5]),
-    "near gimbal lock (1e-7 rad)": _from_ypr(0.3, HALF_PI - 1e-7, -2.0),
-    "near gimbal lock (-1e-9 rad)": _from_ypr(-2.5, -HALF_PI + 1e-9, 1.0),
-    "non-unit x1e3": 1e3 * np.array([0.1, -0.2, 0.3, 0.9]),
-    "non-unit x1e-3": 1e-3 * np.array([0.1, -0.2, 0.3, 0.9]),
-    "negative scalar": np.array([0.1, 0.2, -0.3, -0.9]),
-}
 
 EDGE_YPR: dict[str, np.ndarray] = {
     "zero": np.zeros(3),
@@ -143,25 +65,10 @@ EDGE_YPR: dict[str, np.ndarray] = {
 }
 
 
-def with_edges(name: str, table: dict[str, np.ndarray]) -> Callable:
-    """Attach every entry of `table` as a named hypothesis @example for `name`."""
-
-    def deco(f: Callable) -> Callable:
-        for label, value in table.items():
-            f = example(**{name: value}).via(label)(f)
-        return f
-
-    return deco
-
-
-finite = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False, width=64)
-quats = arrays(np.float64, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 1e-3)
-omegas = arrays(np.float64, 3, elements=st.floats(-20.0, 20.0, width=64))
 principal_ypr = st.tuples(
     st.floats(-np.pi, np.pi), st.floats(-HALF_PI, HALF_PI), st.floats(-np.pi, np.pi)
 ).map(np.array)
 any_ypr = arrays(np.float64, 3, elements=st.floats(-10.0, 10.0, width=64))
-axes = arrays(np.float64, 3, elements=finite).filter(lambda e: np.linalg.norm(e) > 1e-3)
 
 
 def ypr_tol(dtype: type, pitch: float) -> np.ndarray:
@@ -199,7 +106,7 @@ def test_quat_to_dcm_is_rotation_and_an002(dtype: type, q: np.ndarray) -> None:
     tol = K * eps(dtype)
     assert np.max(np.abs(C @ C.T - np.eye(3))) <= tol
     assert abs(np.linalg.det(f64(C)) - 1) <= tol
-    assert np.max(np.abs(C - reference_an002_dcm(cast(q, dtype)))) <= tol
+    assert np.max(np.abs(C - reference_dcm(cast(q, dtype)))) <= tol
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -208,10 +115,10 @@ def test_quat_to_dcm_is_rotation_and_an002(dtype: type, q: np.ndarray) -> None:
 def test_dcm_to_quat_matches_an002_when_trace_positive(
     dtype: type, q: np.ndarray, quat_sign_err: Callable
 ) -> None:
-    C = reference_an002_dcm(q)
+    C = reference_dcm(q)
     assume(np.trace(C) > 0)
     got = qn.dcm_to_quat(cast(C, dtype))
-    assert quat_sign_err(got, reference_an002_dcm_to_quat(f64(cast(C, dtype)))) <= K * eps(dtype)
+    assert quat_sign_err(got, reference_dcm_to_quat(f64(cast(C, dtype)))) <= K * eps(dtype)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -222,7 +129,7 @@ def test_dcm_to_quat_orthonormalize_is_nearest_rotation(
 ) -> None:
     """Against the SVD nearest rotation U diag(1, 1, det) V^T (Frobenius norm)."""
     noise = np.random.default_rng(seed).standard_normal((3, 3))
-    M = cast(reference_an002_dcm(q) + sigma * noise, dtype)
+    M = cast(reference_dcm(q) + sigma * noise, dtype)
     got = qn.dcm_to_quat(M, orthonormalize=True)
     assert got.dtype == dtype
     if np.linalg.det(f64(M)) <= 0:
@@ -273,7 +180,7 @@ def test_quat_to_ypr_range_and_matrix(dtype: type, q: np.ndarray) -> None:
     assert_ypr_in_range(ypr)
     # The angles describe the same attitude, even at gimbal lock.
     back = qn.ypr_to_dcm(f64(ypr))
-    assert np.max(np.abs(back - reference_an002_dcm(q))) <= K * eps(dtype)
+    assert np.max(np.abs(back - reference_dcm(q))) <= K * eps(dtype)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -284,7 +191,7 @@ def test_quat_to_ypr_matches_an002_formulas(
     dtype: type, q: np.ndarray, angle_err: Callable
 ) -> None:
     q = cast(q, dtype)
-    ref = reference_an002_ypr(q)
+    ref = reference_ypr(q)
     # AN002's arcsin pitch loses digits near lock; compare where it is sound.
     assume(np.cos(ref[1]) > 1e-3)
     err = angle_err(qn.quat_to_ypr(q), ref)
@@ -345,7 +252,7 @@ EDGE_DCMS: dict[str, np.ndarray] = {
 @with_edges("q", {k: Rotation.from_matrix(v.T).as_quat() for k, v in EDGE_DCMS.items()})
 @FAST
 def test_dcm_to_ypr_consistent(dtype: type, q: np.ndarray, angle_err: Callable) -> None:
-    C = cast(reference_an002_dcm(q), dtype)
+    C = cast(reference_dcm(q), dtype)
     direct = qn.dcm_to_ypr(C)
     assert direct.dtype == dtype
     assert_ypr_in_range(direct)
@@ -384,7 +291,7 @@ def test_quat_to_ypr_exact_gimbal_lock(dtype: type, q: list[float], pitch: float
     assert ypr[2] == 0, "at exact gimbal lock roll is 0 and the heading goes into yaw"
     assert abs(ypr[1] - pitch) <= K * eps(dtype)
     np.testing.assert_allclose(
-        qn.ypr_to_dcm(f64(ypr)), reference_an002_dcm(q), rtol=0, atol=K * eps(dtype)
+        qn.ypr_to_dcm(f64(ypr)), reference_dcm(q), rtol=0, atol=K * eps(dtype)
     )
 
 
@@ -503,8 +410,8 @@ def test_extreme_norm_is_normalised(dtype: type, scale: float) -> None:
     base = np.array([0.1, -0.2, 0.3, 0.9])
     q = cast(scale * base, dtype)
     tol = K * eps(dtype)
-    np.testing.assert_allclose(qn.quat_to_dcm(q), reference_an002_dcm(base), rtol=0, atol=tol)
-    np.testing.assert_allclose(qn.quat_to_ypr(q), reference_an002_ypr(base), rtol=0, atol=tol)
+    np.testing.assert_allclose(qn.quat_to_dcm(q), reference_dcm(base), rtol=0, atol=tol)
+    np.testing.assert_allclose(qn.quat_to_ypr(q), reference_ypr(base), rtol=0, atol=tol)
     axis, _ = qn.quat_to_axis_angle(q)
     np.testing.assert_allclose(axis, unit(base[:3]), rtol=0, atol=tol)
 
@@ -541,7 +448,7 @@ def test_quat_rate_is_body_rate_equation(dtype: type, q: np.ndarray, omega: np.n
         got, (ahead - behind) / (2 * h), rtol=0, atol=(1e-8 + K * eps(dtype)) * scale
     )
     np.testing.assert_allclose(
-        got, reference_an002_quat_rate(q64, w64), rtol=0, atol=K * eps(dtype) * scale
+        got, reference_quat_rate(q64, w64), rtol=0, atol=K * eps(dtype) * scale
     )
     # The identity itself, along q_dot = quat_rate(q, w) (quat_to_dcm ignores |q|).
     step = h * f64(got)
@@ -591,3 +498,332 @@ def test_quat_rate_coning(dtype: type) -> None:
     dq_dt = np.stack([0 * t, -a * big_omega * s, a * big_omega * c, 0 * t], axis=-1)
     got = qn.quat_rate(q.astype(dtype), omega.astype(dtype))
     np.testing.assert_allclose(got, dq_dt, rtol=0, atol=K * eps(dtype) * big_omega)
+
+
+# --- against scipy on 10^5 random attitudes ---------------------------------------------
+
+N = 100_000  # random attitudes of the scipy cross-checks
+# scipy declares gimbal lock (and moves yaw into roll=0) inside this band.
+SCIPY_LOCK_BAND = np.pi / 2 - 1e-6
+
+
+def ypr_tolerance(dtype: type, pitch: np.ndarray) -> np.ndarray:
+    """(n, 3) tolerance: yaw and roll errors grow like eps / cos(pitch)."""
+    eps = np.finfo(np.float64).eps if dtype == np.float64 else EPS32
+    base = flat_tol(dtype)
+    cond = 1.0 / np.maximum(np.cos(pitch), 1e-300)
+    yaw_roll = base + K32 * eps * cond
+    return np.stack([yaw_roll, np.full_like(pitch, base), yaw_roll], axis=-1)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_ypr_matches_scipy(
+    dtype: type, random_quats: Callable[..., np.ndarray], angle_err: Callable
+) -> None:
+    q = random_quats(N, dtype)
+    got = qn.quat_to_ypr(q)
+    assert got.dtype == dtype
+    ref = scipy_ypr(q)
+    free = np.abs(ref[:, 1]) < SCIPY_LOCK_BAND
+    assert free.sum() > 0.99 * N
+    err = angle_err(got[free], ref[free])
+    tol = ypr_tolerance(dtype, ref[free, 1])
+    worst = np.argmax(np.max(err / tol, axis=1))
+    assert np.all(err <= tol), (
+        f"q={q[free][worst]!r} got={got[free][worst]!r} scipy={ref[free][worst]!r}"
+    )
+    # Whatever scipy calls locked: the angles must still describe the attitude.
+    locked = ~free
+    if locked.any():
+        back = qn.ypr_to_dcm(got[locked].astype(np.float64))
+        assert np.max(np.abs(back - scipy_dcm(q[locked]))) <= 4 * flat_tol(dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_ypr_degrees_matches_scipy(
+    dtype: type, random_quats: Callable, angle_err: Callable
+) -> None:
+    q = random_quats(1000, dtype)
+    ref = scipy_ypr(q, degrees=True)
+    got = qn.quat_to_ypr(q, degrees=True)
+    err = np.degrees(angle_err(np.radians(got), np.radians(ref)))
+    tol = np.degrees(ypr_tolerance(dtype, np.radians(ref[:, 1])))
+    assert np.all(err <= tol)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_quat_to_ypr_near_and_in_scipy_lock_band(
+    dtype: type, sign: float, rng: np.random.Generator, angle_err: Callable
+) -> None:
+    """Pitch within 1e-3 rad of +-90 deg, down to exactly 90 deg.
+
+    Outside scipy's band angles are compared (yaw/roll with the 1/cos(pitch)
+    conditioning); inside it only pitch and the matrix the angles describe.
+    """
+    n = 2000
+    gap = np.concatenate([[0.0, 1e-15, 1e-12], 10.0 ** rng.uniform(-16, -3, n - 3)])
+    ypr = np.stack(
+        [rng.uniform(-np.pi, np.pi, n), sign * (np.pi / 2 - gap), rng.uniform(-np.pi, np.pi, n)],
+        axis=-1,
+    )
+    q = Rotation.from_euler("ZYX", ypr).as_quat().astype(dtype)
+    got = qn.quat_to_ypr(q)
+    ref = scipy_ypr(q)
+    pitch_tol = flat_tol(dtype)
+    assert np.all(angle_err(got[:, 1], ref[:, 1]) <= pitch_tol), "pitch near lock"
+    assert np.all(np.abs(got[:, 1]) <= np.pi / 2)
+    free = np.abs(ref[:, 1]) < SCIPY_LOCK_BAND
+    err = angle_err(got[free], ref[free])
+    assert np.all(err <= ypr_tolerance(dtype, ref[free, 1]))
+    # The matrix is well conditioned even where yaw and roll are not.
+    back = qn.ypr_to_dcm(got.astype(np.float64))
+    assert np.max(np.abs(back - scipy_dcm(q))) <= 4 * flat_tol(dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_dcm_matches_scipy(
+    dtype: type, rng: np.random.Generator, random_quats: Callable
+) -> None:
+    # Non-unit on purpose: both sides treat q as q/|q|.
+    q = (random_quats(N) * rng.uniform(0.1, 10.0, (N, 1))).astype(dtype)
+    got = qn.quat_to_dcm(q)
+    assert got.dtype == dtype and got.shape == (N, 3, 3)
+    assert np.max(np.abs(got - scipy_dcm(q))) <= flat_tol(dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_dcm_to_quat_matches_scipy(
+    dtype: type, random_quats: Callable, quat_sign_err: Callable
+) -> None:
+    C = scipy_dcm(random_quats(N)).astype(dtype)
+    got = qn.dcm_to_quat(C)
+    assert got.dtype == dtype
+    ref = Rotation.from_matrix(C.astype(np.float64).transpose(0, 2, 1)).as_quat()
+    assert np.max(quat_sign_err(got, ref)) <= flat_tol(dtype)
+    assert np.all(got[:, 3] >= 0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_ypr_to_dcm_matches_scipy(dtype: type, rng: np.random.Generator) -> None:
+    # Any angles, not only the principal range: the matrix is defined for all.
+    ypr = rng.uniform(-2 * np.pi, 2 * np.pi, (N, 3)).astype(dtype)
+    got = qn.ypr_to_dcm(ypr)
+    assert got.dtype == dtype
+    ref = Rotation.from_euler("ZYX", ypr.astype(np.float64)).as_matrix().transpose(0, 2, 1)
+    assert np.max(np.abs(got - ref)) <= flat_tol(dtype)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_ypr_to_quat_matches_scipy(
+    dtype: type, rng: np.random.Generator, quat_sign_err: Callable
+) -> None:
+    ypr = rng.uniform(-2 * np.pi, 2 * np.pi, (N, 3)).astype(dtype)
+    got = qn.ypr_to_quat(ypr)
+    assert got.dtype == dtype
+    ref = Rotation.from_euler("ZYX", ypr.astype(np.float64)).as_quat()
+    assert np.max(quat_sign_err(got, ref)) <= flat_tol(dtype)
+    assert np.all(got[:, 3] >= 0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_dcm_to_ypr_matches_scipy(dtype: type, random_quats: Callable, angle_err: Callable) -> None:
+    q = random_quats(N)
+    C = scipy_dcm(q).astype(dtype)
+    got = qn.dcm_to_ypr(C)
+    assert got.dtype == dtype
+    ref = scipy_euler(
+        Rotation.from_matrix(C.astype(np.float64).transpose(0, 2, 1)).as_quat(), "ZYX"
+    )
+    free = np.abs(ref[:, 1]) < SCIPY_LOCK_BAND
+    err = angle_err(got[free], ref[free])
+    assert np.all(err <= ypr_tolerance(dtype, ref[free, 1]))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_axis_angle_matches_scipy(dtype: type, random_quats: Callable) -> None:
+    q = random_quats(N, dtype)
+    axis, angle = qn.quat_to_axis_angle(q)
+    assert axis.dtype == dtype and angle.dtype == dtype
+    assert axis.shape == (N, 3) and angle.shape == (N,)
+    assert np.all((angle >= 0) & (angle <= np.pi))
+    # scipy's rotation vector has the same [0, pi] angle range.
+    ref = Rotation.from_quat(q.astype(np.float64)).as_rotvec()
+    tol = flat_tol(dtype)
+    assert np.max(np.abs(angle - np.linalg.norm(ref, axis=1))) <= tol * np.pi
+    assert np.max(np.abs(axis * angle[:, None] - ref)) <= tol * np.pi
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_axis_angle_to_quat_matches_scipy(
+    dtype: type, rng: np.random.Generator, quat_sign_err: Callable
+) -> None:
+    axis = (rng.standard_normal((N, 3)) * rng.uniform(0.1, 10, (N, 1))).astype(dtype)
+    angle = rng.uniform(-2 * np.pi, 2 * np.pi, N).astype(dtype)
+    got = qn.axis_angle_to_quat(axis, angle)
+    assert got.dtype == dtype
+    a64 = axis.astype(np.float64)
+    unit = a64 / np.linalg.norm(a64, axis=1, keepdims=True)
+    ref = Rotation.from_rotvec(unit * angle.astype(np.float64)[:, None]).as_quat()
+    assert np.max(quat_sign_err(got, ref)) <= flat_tol(dtype)
+
+
+# --- against the sensor: a real VN-310 (INSTINCT binary-output CSV exports) -------------
+#
+# quatnav against a real VN-310's own numbers (INSTINCT binary-output CSV exports).
+#
+# Each record holds the sensor's quaternion and its own yaw/pitch/roll (and, in the
+# GNSS file, its DCM), so conversions can be checked against the sensor itself.
+# The data folder comes from $QUATNAV_VECTORNAV_DATA (conftest.vectornav_dir);
+# without it every test of this section is skipped with the reason.
+#
+# Tolerance: how well can the sensor's printed numbers agree?
+#   * Every value was a float32 on the wire (rounding <= eps32/2 relative) and is
+#     printed with 8 significant digits (<= half a unit in the 8th digit).
+#   * Quaternion: each component is off by <= eps32/2 + 5e-9 ~ 0.54 eps32, so the
+#     attitude it describes is off by <= 2 |dq| <= 2 * 2 * 0.54 eps32 ~ 2.2 eps32 rad.
+#   * The sensor computes yaw/pitch/roll from its attitude in float32 with AN002's
+#     formulas: a few roundings (~2-4 eps32) in the arguments, amplified by
+#     1/cos(pitch) - for yaw and roll because their atan2 arguments have size
+#     cos(pitch), for pitch because asin'(x) = 1/cos(pitch). Allow 4 eps32/cos(pitch).
+#   * Total: K eps32 / cos(pitch) rad with K = 8 (2.2 + 4, rounded up); a float32
+#     quatnav adds its own few roundings of the same kind: K = 12. On top comes the
+#     quantization of the printed angle itself (float32 half-ulp + printed digit).
+#   * fixedsize (pitch ~ 86.9 deg, 1/cos ~ 19) needs this conditioning; static is
+#     level; dynamicsize has roll ~ 90 deg, which is not a singularity of 3-2-1 (it
+#     only tests that roll is taken with a quadrant-correct atan2).
+#   * DCM entries and quaternion components are bounded by the attitude error
+#     (<= 2.2 eps32) plus the sensor's own float32 DCM arithmetic and rounding
+#     (~4 eps32; its DCM is AN002 section 3 applied to the un-normalised float32
+#     quaternion, so it is scaled by |q|^2 = 1 +- 2e-7): K eps32, no conditioning.
+
+SUBDIR = "vn310-binary-export"
+# Complete records per file (README of the data; fixedsize ends in a cut-off line).
+FILES = {
+    "static-vn310-imu.csv": 690,
+    "fixedsize-vn310-imu.csv": 18,
+    "dynamicsize-vn310-gnss.csv": 41,
+}
+DCM_FILE = "dynamicsize-vn310-gnss.csv"
+SENSOR_K = {np.float64: 8, np.float32: 12}  # see the section comment
+
+# The export writes w first; VectorNav (and quatnav) order is x, y, z, w.
+QUAT_COLS = [f"Att::Quaternion::{c}" for c in "xyzw"]
+YPR_COLS = [f"Att::YawPitchRoll::{c} [deg]" for c in "YPR"]
+DCM_COLS = [f"Att::DCM::{i}-{j}" for i in range(3) for j in range(3)]
+
+
+@dataclass(frozen=True)
+class Records:
+    quat: np.ndarray  # (n, 4) scalar last, as the sensor sent it (float32 values)
+    ypr_deg: np.ndarray  # (n, 3) the sensor's own yaw, pitch, roll
+    dcm: np.ndarray | None  # (n, 3, 3) the sensor's own DCM, where exported
+
+
+def read_records(path: Path) -> Records:
+    with path.open(newline="") as f:
+        reader = csv.DictReader(f)
+        header = reader.fieldnames or []
+        has_dcm = all(c in header for c in DCM_COLS)
+        wanted = QUAT_COLS + YPR_COLS + (DCM_COLS if has_dcm else [])
+        missing = [c for c in wanted if c not in header]
+        assert not missing, f"{path.name}: no columns {missing}"
+        rows = list(reader)
+    values = []
+    for i, row in enumerate(rows):
+        fields = [row.get(c) for c in wanted]
+        if all(fields):
+            values.append([float(v) for v in fields])
+        else:
+            # Only a capture's last line may be cut off; anything else is a reader bug.
+            assert i == len(rows) - 1, f"{path.name}: incomplete record {i + 1}"
+    data = np.array(values)
+    return Records(
+        quat=data[:, 0:4],
+        ypr_deg=data[:, 4:7],
+        dcm=data[:, 7:16].reshape(-1, 3, 3) if has_dcm else None,
+    )
+
+
+@pytest.fixture(params=list(FILES), scope="module")
+def records(request: pytest.FixtureRequest, vectornav_dir: Path) -> Records:
+    path = vectornav_dir / SUBDIR / request.param
+    assert path.is_file(), f"{path} is missing from the data folder"
+    rec = read_records(path)
+    assert len(rec.quat) == FILES[request.param], f"{path.name}: record count"
+    return rec
+
+
+@pytest.fixture(scope="module")
+def gnss_records(vectornav_dir: Path) -> Records:
+    path = vectornav_dir / SUBDIR / DCM_FILE
+    assert path.is_file(), f"{path} is missing from the data folder"
+    rec = read_records(path)
+    assert rec.dcm is not None, f"{DCM_FILE} should carry Att::DCM columns"
+    return rec
+
+
+def printed_quantum_deg(value: np.ndarray) -> np.ndarray:
+    """float32 half-ulp plus half a unit of the 8th significant printed digit."""
+    mag = np.maximum(np.abs(value), 1e-30)
+    return mag * EPS32 / 2 + 0.5 * 10.0 ** (np.floor(np.log10(mag)) - 7)
+
+
+def angle_tolerance_deg(ypr_deg: np.ndarray, dtype: type) -> np.ndarray:
+    """(n, 3) tolerance for yaw, pitch, roll in degrees (see the section comment)."""
+    cond = 1.0 / np.cos(np.radians(ypr_deg[:, 1:2]))
+    return np.degrees(SENSOR_K[dtype] * EPS32 * cond) + printed_quantum_deg(ypr_deg)
+
+
+def assert_within_sensor(err: np.ndarray, tol: np.ndarray, what: str) -> None:
+    ratio = err / tol
+    worst = np.unravel_index(np.argmax(ratio), ratio.shape)
+    assert ratio[worst] <= 1, (
+        f"{what}: record {worst[0]} off by {err[worst]:.3g} > tolerance {tol[worst]:.3g}"
+    )
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_ypr_matches_sensor(records: Records, dtype: type, angle_err: Callable) -> None:
+    got = qn.quat_to_ypr(records.quat.astype(dtype), degrees=True)
+    assert got.dtype == dtype
+    err = np.degrees(angle_err(np.radians(got), np.radians(records.ypr_deg)))
+    assert_within_sensor(err, angle_tolerance_deg(records.ypr_deg, dtype), "yaw/pitch/roll [deg]")
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_ypr_to_quat_matches_sensor(records: Records, dtype: type, quat_sign_err: Callable) -> None:
+    """The sensor's angles back to its quaternion: errors add up over the three angles."""
+    got = qn.ypr_to_quat(records.ypr_deg.astype(dtype), degrees=True)
+    unit = records.quat / np.linalg.norm(records.quat, axis=1, keepdims=True)
+    # A quaternion component moves by at most half the rotation angle error.
+    tol = 0.5 * np.radians(angle_tolerance_deg(records.ypr_deg, dtype)).sum(axis=1)
+    assert_within_sensor(quat_sign_err(got, unit), tol, "quaternion from sensor yaw/pitch/roll")
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_quat_to_dcm_matches_sensor_dcm(gnss_records: Records, dtype: type) -> None:
+    got = qn.quat_to_dcm(gnss_records.quat.astype(dtype))
+    err = np.abs(got - gnss_records.dcm).reshape(-1, 9)
+    assert_within_sensor(err, np.full_like(err, SENSOR_K[dtype] * EPS32), "DCM entries")
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_dcm_to_quat_matches_sensor_quaternion(
+    gnss_records: Records, dtype: type, quat_sign_err: Callable
+) -> None:
+    unit = gnss_records.quat / np.linalg.norm(gnss_records.quat, axis=1, keepdims=True)
+    for ortho in (False, True):
+        got = qn.dcm_to_quat(gnss_records.dcm.astype(dtype), orthonormalize=ortho)
+        assert np.all(got[:, 3] >= 0)
+        err = quat_sign_err(got, unit)
+        assert_within_sensor(
+            err, np.full_like(err, SENSOR_K[dtype] * EPS32), f"quaternion ({ortho=})"
+        )
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_dcm_to_ypr_matches_sensor(gnss_records: Records, dtype: type, angle_err: Callable) -> None:
+    got = qn.dcm_to_ypr(gnss_records.dcm.astype(dtype), degrees=True)
+    err = np.degrees(angle_err(np.radians(got), np.radians(gnss_records.ypr_deg)))
+    assert_within_sensor(err, angle_tolerance_deg(gnss_records.ypr_deg, dtype), "yaw/pitch/roll")

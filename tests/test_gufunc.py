@@ -1,9 +1,11 @@
-"""The numpy generalized-ufunc contract of every public function.
+"""The numpy generalized-ufunc contract of every gufunc-backed function.
 
 Broadcasting, out=, memory layouts, dtypes, shape errors, degrees, invalid
-rows (NaN out, no warning, neighbours untouched) and large batches. Values are
+rows (NaN out, no warning, neighbours untouched), large batches, and the batch
+loops' promise that every element is the function of its own input alone (the
+same bits for any number of threads, layout, offset or length). Values are
 checked for consistency with the plain contiguous float64 call; their accuracy
-is the business of test_scipy.py and test_properties.py.
+is the business of the module's own test file and of test_reference.py.
 """
 
 from __future__ import annotations
@@ -18,8 +20,18 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import quatnav as qn
+from quatnav import _ext
 
-CORE = {"quat": (4,), "ypr": (3,), "dcm": (3, 3), "axis": (3,), "angle": (), "omega": (3,)}
+CORE = {
+    "quat": (4,),
+    "ypr": (3,),
+    "dcm": (3, 3),
+    "axis": (3,),
+    "angle": (),
+    "omega": (3,),
+    "vec": (3,),
+    "scalar": (),
+}
 
 
 @dataclass(frozen=True)
@@ -46,7 +58,33 @@ SPECS = {
     "quat_to_axis_angle": Spec(qn.quat_to_axis_angle, ("quat",), ((3,), ())),
     "axis_angle_to_quat": Spec(qn.axis_angle_to_quat, ("axis", "angle"), ((4,),)),
     "quat_rate": Spec(qn.quat_rate, ("quat", "omega"), ((4,),)),
+    "multiply": Spec(qn.multiply, ("quat", "quat"), ((4,),)),
+    "conjugate": Spec(qn.conjugate, ("quat",), ((4,),)),
+    "normalize": Spec(qn.normalize, ("quat",), ((4,),)),
+    "normalize_canonical": Spec(qn.normalize, ("quat",), ((4,),), (("canonical", True),)),
+    "to_body": Spec(qn.to_body, ("quat", "vec"), ((3,),)),
+    "to_ref": Spec(qn.to_ref, ("quat", "vec"), ((3,),)),
+    "rotvec_to_quat": Spec(qn.rotvec_to_quat, ("vec",), ((4,),)),
+    "quat_to_rotvec": Spec(qn.quat_to_rotvec, ("quat",), ((3,),)),
+    "angle_between": Spec(qn.angle_between, ("quat", "quat"), ((),)),
+    "slerp": Spec(qn.slerp, ("quat", "quat", "scalar"), ((4,),)),
 }
+# the functions whose every input kind has invalid values in BAD (a zero vector, for
+# one, is a valid input of to_body)
+INVALID_NAMES = [
+    "quat_to_ypr",
+    "quat_to_ypr_deg",
+    "ypr_to_quat",
+    "quat_to_dcm",
+    "dcm_to_quat",
+    "dcm_to_quat_ortho",
+    "ypr_to_dcm",
+    "dcm_to_ypr",
+    "dcm_to_ypr_deg",
+    "quat_to_axis_angle",
+    "axis_angle_to_quat",
+    "quat_rate",
+]
 NAMES = list(SPECS)
 LEADS = [(), (5,), (2, 3, 4)]
 DTYPES = [np.float64, np.float32]
@@ -61,6 +99,10 @@ def make_arg(kind: str, rng: np.random.Generator, lead: tuple[int, ...]) -> np.n
         arr = Rotation.from_quat(rng.standard_normal((n, 4))).as_matrix().transpose(0, 2, 1)
     elif kind == "angle":
         arr = rng.uniform(-4, 4, n)
+    elif kind == "scalar":
+        arr = rng.uniform(-0.5, 1.5, n)
+    elif kind == "vec":
+        arr = rng.uniform(-2, 2, (n, 3))
     else:
         arr = rng.uniform(-3, 3, (n, 3))
     return arr.reshape(lead + CORE[kind])
@@ -112,6 +154,14 @@ def test_broadcast_between_arguments(rng: np.random.Generator) -> None:
     assert rate.shape == (5, 3, 4)
     np.testing.assert_array_equal(rate[4, 2], qn.quat_rate(quats[4, 0], omegas[2]))
     assert qn.quat_rate(quats[0, 0], omegas).shape == (3, 4)
+
+    p = make_arg("quat", rng, (4, 1))
+    q = make_arg("quat", rng, (3,))
+    assert qn.multiply(p, q).shape == (4, 3, 4)
+    np.testing.assert_array_equal(qn.multiply(p, q)[2, 1], qn.multiply(p[2, 0], q[1]))
+    assert qn.to_body(q, make_arg("vec", rng, (4, 1))).shape == (4, 3, 3)
+    assert qn.angle_between(p, q).shape == (4, 3)
+    assert qn.slerp(p, q, 0.5).shape == (4, 3, 4)
 
 
 def empty_outputs(spec: Spec, lead: tuple[int, ...], dtype: type, strided: bool) -> tuple:
@@ -225,6 +275,8 @@ INT_ARGS = {
     "axis": [[0, 0, 1], [1, 2, 3], [-4, 0, 1], [0, 5, 0]],
     "angle": [0, 1, 2, 3],
     "omega": [[1, 2, 3], [0, 0, 0], [-1, 0, 4], [2, 2, -2]],
+    "vec": [[1, 2, 3], [0, 0, 0], [-1, 0, 4], [2, 2, -2]],
+    "scalar": [0, 1, 2, 3],
 }
 
 
@@ -338,7 +390,7 @@ BAD = {
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", INVALID_NAMES)
 def test_invalid_rows_are_nan_without_warnings(
     name: str, dtype: type, rng: np.random.Generator
 ) -> None:
@@ -390,3 +442,157 @@ def test_single_inputs_return_arrays() -> None:
     assert qn.axis_angle_to_quat([0, 0, 1], 0.0).shape == (4,)
     axis, angle = qn.quat_to_axis_angle(q)
     assert axis.shape == (3,) and np.shape(angle) == ()
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_euler_sequences_contract(dtype: type, random_quats: Callable[..., np.ndarray]) -> None:
+    """Leading shapes, out=, non-contiguous input, dtype kept, invalid rows NaN, no warning."""
+    q = random_quats(24, dtype).reshape(2, 3, 4, 4)
+    flat = q.reshape(-1, 4)
+    for seq in ("XYZ", "zxz"):
+        got = qn.quat_to_euler(q, seq)
+        assert got.shape == (2, 3, 4, 3) and got.dtype == dtype
+        assert np.array_equal(got.reshape(-1, 3), qn.quat_to_euler(flat, seq))
+        out = np.empty((2, 3, 4, 3), dtype)
+        assert qn.quat_to_euler(q, seq, out=out) is out
+        strided = np.asfortranarray(flat)[::2]
+        assert np.array_equal(qn.quat_to_euler(strided, seq), qn.quat_to_euler(flat[::2], seq))
+        back = qn.euler_to_quat(got, seq)
+        assert back.shape == (2, 3, 4, 4) and back.dtype == dtype
+    for fn, width in ((qn.quat_to_mrp, 3), (qn.quat_to_gibbs, 3)):
+        r = fn(q)
+        assert r.shape == (2, 3, 4, width) and r.dtype == dtype
+    bad = flat.copy()
+    bad[[1, 5, 9]] = [[0, 0, 0, 0], [np.nan, 0, 0, 1], [np.inf, 0, 0, 1]]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for fn in (
+            lambda x: qn.quat_to_euler(x, "ZXZ"),
+            lambda x: qn.quat_to_euler(x, "xzy"),
+            qn.quat_to_mrp,
+            qn.quat_to_gibbs,
+        ):
+            r, ref = fn(bad), fn(flat)
+            assert np.all(np.isnan(r[[1, 5, 9]]))
+            keep = np.setdiff1d(np.arange(24), [1, 5, 9])
+            assert np.array_equal(r[keep], ref[keep])
+        for fn in (lambda a: qn.euler_to_quat(a, "YXY"), qn.mrp_to_quat, qn.gibbs_to_quat):
+            r = fn(np.array([[0, 0, 0], [np.nan, 0, 0]], dtype))
+            assert r.dtype == dtype and np.all(np.isnan(r[1])) and not np.isnan(r[0]).any()
+
+
+# --- the batch loops (the core's qn_*_n with vector code, split over threads) ------------
+
+N_LARGE = 3 * 65536 + 1001  # above the threshold of three threads, and no whole vector block
+
+
+def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarray:
+    if kind == "quat":
+        x = rng.standard_normal((n, 4)) * rng.uniform(0.5, 2, (n, 1))
+        x[1::97] = 0  # invalid
+        x[2::89, 0] = np.nan
+        x[3::83] *= 1e30 if dtype is np.float32 else 1e100  # squares overflow: rescaled
+        x[4::79] = [0.5, 0.5, -0.5, 0.5]  # exact gimbal lock
+    elif kind == "dcm":
+        x = qn.quat_to_dcm(inputs("quat", n, np.float64, rng))
+        x[5::73, 1] *= -1  # a reflection: invalid
+    elif kind == "ypr":
+        x = rng.uniform(-4, 4, (n, 3))
+        x[6::71, 0] = 1e7  # beyond the vector argument reduction
+        x[7::67, 2] = np.inf
+    else:
+        x = rng.standard_normal((n, 3))
+        x[8::61] = 0
+    return x.astype(dtype)
+
+
+BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
+    "quat_to_ypr": (qn.quat_to_ypr, ("quat",)),
+    "ypr_to_quat": (qn.ypr_to_quat, ("ypr",)),
+    "quat_to_dcm": (qn.quat_to_dcm, ("quat",)),
+    "dcm_to_quat": (qn.dcm_to_quat, ("dcm",)),
+    "multiply": (qn.multiply, ("quat", "quat")),
+    "to_body": (qn.to_body, ("quat", "vec")),
+    "to_ref": (qn.to_ref, ("quat", "vec")),
+}
+
+
+def assert_bitwise(got: np.ndarray, expected: np.ndarray) -> None:
+    assert got.dtype == expected.dtype and got.shape == expected.shape
+    assert got.tobytes() == expected.tobytes()
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", BATCH)
+def test_threads_give_the_same_bits(
+    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
+) -> None:
+    func, kinds = BATCH[name]
+    args = [inputs(k, N_LARGE, dtype, rng) for k in kinds]
+    threads(1)
+    one = func(*args)
+    for n in (2, 3, 5):
+        threads(n)
+        assert_bitwise(func(*args), one)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", BATCH)
+def test_layouts_give_the_same_bits(
+    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
+) -> None:
+    """Strided, reversed and broadcast operands (through the loop's buffer) against packed."""
+    func, kinds = BATCH[name]
+    threads(2)
+    args = [inputs(k, N_LARGE, dtype, rng) for k in kinds]
+    packed = func(*args)
+    strided = [np.repeat(a, 2, axis=0)[::2] for a in args]
+    assert not strided[0].flags.c_contiguous
+    assert_bitwise(func(*strided), packed)
+    assert_bitwise(func(*(a[::-1] for a in args))[::-1], packed)
+    out = np.empty((packed.shape[0], *packed.shape[1:-1], 2 * packed.shape[-1]), dtype)[..., ::2]
+    func(*args, out=out)
+    assert_bitwise(np.ascontiguousarray(out), packed)
+    first = [a[:1] for a in args]
+    broadcast = func(*(np.broadcast_to(f, a.shape) for f, a in zip(first, args, strict=True)))
+    assert_bitwise(broadcast, np.broadcast_to(func(*first), packed.shape).copy())
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", BATCH)
+def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) -> None:
+    """Any n and any offset: whole vector blocks and the padded tail agree."""
+    func, kinds = BATCH[name]
+    args = [inputs(k, 41, dtype, rng) for k in kinds]
+    whole = func(*args)
+    for start in range(0, 9):
+        for n in (1, 2, 3, 5, 7, 8, 9, 17):
+            part = func(*(a[start : start + n] for a in args))
+            assert_bitwise(part, whole[start : start + n])
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", ["quat_to_dcm", "multiply"])
+def test_streaming_stores_give_the_same_bits(
+    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
+) -> None:
+    """Outputs from _ext.STREAM_MIN bytes a thread on (the core's non-temporal stores, into
+    memory already written) at every offset in a 64-byte line, on one and two threads,
+    against calls in pieces below the threshold; and a new output (ordinary stores)."""
+    func, kinds = BATCH[name]
+    item = np.dtype(dtype).itemsize
+    shape = (9,) if name == "quat_to_dcm" else (4,)
+    n = 2 * -(-_ext.STREAM_MIN // (shape[0] * item)) + 3  # two threads' pieces stream
+    args = [inputs(k, n, dtype, rng) for k in kinds]
+    piece = _ext.STREAM_MIN // (4 * shape[0] * item)
+    expected = np.concatenate(
+        [func(*(a[i : i + piece] for a in args)) for i in range(0, n, piece)]
+    ).reshape(n, -1)
+    raw = np.ones(n * shape[0] + 64 // item)  # written: in memory
+    for count in (1, 2):
+        threads(count)
+        for offset in range(0, 64 // item):
+            out = raw.view(dtype)[offset : offset + n * shape[0]].reshape(n, -1)
+            func(*args, out=out.reshape(n, 3, 3) if name == "quat_to_dcm" else out)
+            assert_bitwise(out, expected)
+    assert_bitwise(func(*args).reshape(n, -1), expected)
