@@ -34,6 +34,7 @@ py.extension_module(
 
 py.install_sources(
   'python/quatnav/__init__.py',
+  'python/quatnav/_api.py',
   'python/quatnav/_attitude.py',
   'python/quatnav/_euler.py',
   'python/quatnav/_kinematics.py',

@@ -63,7 +63,7 @@ def main() -> None:
     t_new = np.sort(rng.random(N)) * (N - 1)
     row(
         "resample (series)",
-        best_time(lambda: qn.resample(times, p, t_new), repeat=3),
+        best_time(lambda: qn.resample(p, t_new, t=times), repeat=3),
         {"scipy Slerp": best_time(lambda: Slerp(times, rp)(t_new), repeat=3)},
     )
 

@@ -473,9 +473,8 @@ def test_integrate_batch(rng: np.random.Generator) -> None:
         {"t": np.arange(10.0), "dt": 1.0},
         {"t": np.array([0.0, 1, 2, 2, 3, 4, 5, 6, 7, 8])},
         {"t": np.array([0.0, 1, 2, 3, 4, 5, 6, 7, 9, 8])},
-        {"dt": 0.01, "method": "euler"},
     ],
-    ids=["neither t nor dt", "both t and dt", "repeated time", "decreasing time", "method"],
+    ids=["neither t nor dt", "both t and dt", "repeated time", "decreasing time"],
 )
 def test_integrate_argument_errors(kwargs: dict) -> None:
     with pytest.raises(ValueError):
@@ -577,7 +576,7 @@ def random_walk(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarra
 def test_resample_exact_at_samples(rng: np.random.Generator) -> None:
     t, q = random_walk(rng, 40)
     q *= rng.uniform(0.5, 2.0, (40, 1))
-    got = qn.resample(t, q, t)
+    got = qn.resample(q, t, t=t)
     norm = qn.normalize(q)
     same = np.all(got == norm, axis=1) | np.all(got == -norm, axis=1)
     assert np.all(same), f"not exactly ±normalize(q) at rows {np.flatnonzero(~same)}"
@@ -586,7 +585,7 @@ def test_resample_exact_at_samples(rng: np.random.Generator) -> None:
 def test_resample_between_is_slerp(rng: np.random.Generator, quat_sign_err: Callable) -> None:
     t, q = random_walk(rng, 40)
     t_new = np.sort(rng.uniform(t[0], t[-1], 500))
-    got = qn.resample(t, q, t_new)
+    got = qn.resample(q, t_new, t=t)
     i = np.searchsorted(t, t_new, side="right") - 1
     frac = (t_new - t[i]) / (t[i + 1] - t[i])
     assert np.all(quat_sign_err(got, qn.slerp(q[i], q[i + 1], frac)) <= 4 * eps(np.float64))
@@ -601,7 +600,7 @@ def test_resample_sign_flips(rng: np.random.Generator, quat_sign_err: Callable) 
     flipped = q * np.where(np.arange(40) % 2, -1.0, 1.0)[:, None]
     t_new = np.concatenate([t, rng.uniform(t[0], t[-1], 300)])
     assert np.all(
-        quat_sign_err(qn.resample(t, flipped, t_new), qn.resample(t, q, t_new))
+        quat_sign_err(qn.resample(flipped, t_new, t=t), qn.resample(q, t_new, t=t))
         <= 4 * eps(np.float64)
     )
 
@@ -609,7 +608,7 @@ def test_resample_sign_flips(rng: np.random.Generator, quat_sign_err: Callable) 
 def test_resample_outside_is_nan(rng: np.random.Generator) -> None:
     t, q = random_walk(rng, 10)
     t_new = np.array([t[0] - 1e-9, t[0], 0.5 * (t[3] + t[4]), t[-1], t[-1] + 1e-9, np.inf])
-    got = qn.resample(t, q, t_new)
+    got = qn.resample(q, t_new, t=t)
     assert got.shape == (6, 4)
     assert np.all(np.isnan(got[[0, 4, 5]]))
     assert np.all(np.isfinite(got[[1, 2, 3]]))
@@ -622,4 +621,4 @@ def test_resample_outside_is_nan(rng: np.random.Generator) -> None:
 )
 def test_resample_rejects_unordered_times(t: np.ndarray) -> None:
     with pytest.raises(ValueError):
-        qn.resample(t, np.tile(IDENTITY, (4, 1)), [0.5])
+        qn.resample(np.tile(IDENTITY, (4, 1)), [0.5], t=t)

@@ -6,79 +6,20 @@ vectors, ``v_body = C @ v_ref``; yaw, pitch and roll are the 3-2-1 sequence, in
 radians unless ``degrees=True``. See docs/CONVENTIONS.md.
 """
 
-from ._attitude import (
-    axis_angle_to_quat,
-    dcm_to_quat,
-    dcm_to_ypr,
-    quat_rate,
-    quat_to_axis_angle,
-    quat_to_dcm,
-    quat_to_ypr,
-    ypr_to_dcm,
-    ypr_to_quat,
-)
-from ._euler import (
-    euler_to_quat,
-    gibbs_to_quat,
-    gimbal_locked,
-    mrp_to_quat,
-    quat_to_euler,
-    quat_to_gibbs,
-    quat_to_mrp,
-)
-from ._kinematics import apply_delta_theta, body_rate, integrate, propagate, resample
-from ._operations import (
-    align,
-    angle_between,
-    conjugate,
-    mean,
-    multiply,
-    normalize,
-    quat_to_rotvec,
-    random,
-    rotvec_to_quat,
-    slerp,
-    to_body,
-    to_ref,
-)
-from ._threads import get_num_threads, set_num_threads
+# The package's public names are those of its modules' __all__, each declared once there.
+from . import _attitude, _euler, _kinematics, _operations, _threads
+from ._attitude import *
+from ._euler import *
+from ._kinematics import *
+from ._operations import *
+from ._threads import *
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "align",
-    "angle_between",
-    "apply_delta_theta",
-    "axis_angle_to_quat",
-    "body_rate",
-    "conjugate",
-    "dcm_to_quat",
-    "dcm_to_ypr",
-    "euler_to_quat",
-    "get_num_threads",
-    "gibbs_to_quat",
-    "gimbal_locked",
-    "integrate",
-    "mean",
-    "mrp_to_quat",
-    "multiply",
-    "normalize",
-    "propagate",
-    "quat_rate",
-    "quat_to_axis_angle",
-    "quat_to_dcm",
-    "quat_to_euler",
-    "quat_to_gibbs",
-    "quat_to_mrp",
-    "quat_to_rotvec",
-    "quat_to_ypr",
-    "random",
-    "resample",
-    "rotvec_to_quat",
-    "set_num_threads",
-    "slerp",
-    "to_body",
-    "to_ref",
-    "ypr_to_dcm",
-    "ypr_to_quat",
+    *_attitude.__all__,
+    *_euler.__all__,
+    *_kinematics.__all__,
+    *_operations.__all__,
+    *_threads.__all__,
 ]

@@ -7,10 +7,10 @@ invalid. The math lives in the C core (``c/src``); nothing here re-implements it
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from . import _ext
+from ._api import Array, from_radians, gufunc, to_radians
 
 __all__ = [
     "axis_angle_to_quat",
@@ -24,20 +24,11 @@ __all__ = [
     "ypr_to_quat",
 ]
 
-Array = NDArray[np.floating]
 
-
-def _to_radians(angles: ArrayLike, degrees: bool) -> ArrayLike:
-    return np.radians(angles) if degrees else angles
-
-
-def _from_radians(angles: Array, degrees: bool) -> Array:
-    if degrees:
-        np.degrees(angles, out=angles)
-    return angles
-
-
-def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, out: Array | None = None) -> Array:
+@gufunc(_ext.axis_angle_to_quat)
+def axis_angle_to_quat(
+    axis: ArrayLike, angle: ArrayLike, degrees: bool = False, out: Array | None = None
+) -> Array:
     """Quaternion of a rotation by ``angle`` about a principal axis (AN002 §1, §2).
 
     Parameters
@@ -45,7 +36,9 @@ def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, out: Array | None = No
     axis : array_like, shape (..., 3)
         Principal axis; normalized inside, so any non-zero length is accepted.
     angle : array_like, shape (...)
-        Principal angle in radians.
+        Principal angle in radians (degrees with ``degrees=True``).
+    degrees : bool, default False
+        ``angle`` is in degrees.
     out : ndarray, shape (..., 4), optional
         Where to write the result.
 
@@ -68,17 +61,24 @@ def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike, out: Array | None = No
     >>> import quatnav as qn
     >>> qn.axis_angle_to_quat([0, 0, 2], np.pi / 2).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
+    >>> qn.axis_angle_to_quat([0, 0, 1], 90, degrees=True).round(12)
+    array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.axis_angle_to_quat(axis, angle, out=out)
+    return _ext.axis_angle_to_quat(axis, to_radians(angle, degrees), out=out)
 
 
-def quat_to_axis_angle(q: ArrayLike, out: tuple[Array, Array] | None = None) -> tuple[Array, Array]:
+@gufunc(_ext.quat_to_axis_angle)
+def quat_to_axis_angle(
+    q: ArrayLike, degrees: bool = False, out: tuple[Array, Array] | None = None
+) -> tuple[Array, Array]:
     """Principal axis and angle of a quaternion.
 
     Parameters
     ----------
     q : array_like, shape (..., 4)
         Quaternion in scalar-last order (x, y, z, w); treated as ``q/|q|``.
+    degrees : bool, default False
+        Return the angle in degrees instead of radians.
     out : tuple of two ndarrays, shapes (..., 3) and (...), optional
         Where to write axis and angle.
 
@@ -87,7 +87,8 @@ def quat_to_axis_angle(q: ArrayLike, out: tuple[Array, Array] | None = None) -> 
     axis : ndarray, shape (..., 3)
         Unit principal axis; ``[0, 0, 1]`` when the angle is 0.
     angle : ndarray, shape (...)
-        Principal angle in radians, in [0, pi].
+        Principal angle in radians, in [0, pi] (degrees, in [0, 180], with
+        ``degrees=True``).
 
     Notes
     -----
@@ -105,12 +106,14 @@ def quat_to_axis_angle(q: ArrayLike, out: tuple[Array, Array] | None = None) -> 
     >>> axis, angle = qn.quat_to_axis_angle([0.6 * np.sin(2.5), 0.8 * np.sin(2.5), 0, np.cos(2.5)])
     >>> axis.round(12) + 0.0, round(float(angle), 12)
     (array([-0.6, -0.8,  0. ]), 1.28318530718)
+    >>> round(float(qn.quat_to_axis_angle([0, 0, 1, 1], degrees=True)[1]), 12)
+    90.0
     """
-    if out is None:
-        return _ext.quat_to_axis_angle(q)
-    return _ext.quat_to_axis_angle(q, out=out)
+    axis, angle = _ext.quat_to_axis_angle(q) if out is None else _ext.quat_to_axis_angle(q, out=out)
+    return axis, from_radians(angle, degrees)
 
 
+@gufunc(_ext.quat_to_ypr)
 def quat_to_ypr(q: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Yaw, pitch and roll (3-2-1) of a quaternion (AN002 §2).
 
@@ -165,9 +168,10 @@ def quat_to_ypr(q: ArrayLike, degrees: bool = False, out: Array | None = None) -
     >>> qn.quat_to_ypr(np.tile([0.0, 0.0, 0.0, 1.0], (2, 5, 1))).shape
     (2, 5, 3)
     """
-    return _from_radians(_ext.quat_to_ypr(q, out=out), degrees)
+    return from_radians(_ext.quat_to_ypr(q, out=out), degrees)
 
 
+@gufunc(_ext.ypr_to_quat)
 def ypr_to_quat(ypr: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Quaternion of yaw, pitch and roll (3-2-1).
 
@@ -197,9 +201,10 @@ def ypr_to_quat(ypr: ArrayLike, degrees: bool = False, out: Array | None = None)
     >>> qn.ypr_to_quat([90, 0, 0], degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.ypr_to_quat(_to_radians(ypr, degrees), out=out)
+    return _ext.ypr_to_quat(to_radians(ypr, degrees), out=out)
 
 
+@gufunc(_ext.quat_to_dcm)
 def quat_to_dcm(q: ArrayLike, out: Array | None = None) -> Array:
     """Direction cosine matrix of a quaternion (AN002 §3).
 
@@ -236,6 +241,7 @@ def quat_to_dcm(q: ArrayLike, out: Array | None = None) -> Array:
     return _ext.quat_to_dcm(q, out=out)
 
 
+@gufunc(_ext.dcm_to_quat)
 def dcm_to_quat(C: ArrayLike, orthonormalize: bool = False, out: Array | None = None) -> Array:
     """Quaternion of a direction cosine matrix (AN002 §4, robustly).
 
@@ -292,6 +298,7 @@ def dcm_to_quat(C: ArrayLike, orthonormalize: bool = False, out: Array | None = 
     return _ext.dcm_to_quat(C, out=out)
 
 
+@gufunc(_ext.ypr_to_dcm)
 def ypr_to_dcm(ypr: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Direction cosine matrix of yaw, pitch and roll (3-2-1), directly.
 
@@ -321,9 +328,10 @@ def ypr_to_dcm(ypr: ArrayLike, degrees: bool = False, out: Array | None = None) 
     >>> (C @ [0.0, 0.0, 1.0]).round(12) + 0.0
     array([-1.,  0.,  0.])
     """
-    return _ext.ypr_to_dcm(_to_radians(ypr, degrees), out=out)
+    return _ext.ypr_to_dcm(to_radians(ypr, degrees), out=out)
 
 
+@gufunc(_ext.dcm_to_ypr)
 def dcm_to_ypr(C: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Yaw, pitch and roll (3-2-1) of a direction cosine matrix, directly.
 
@@ -355,9 +363,10 @@ def dcm_to_ypr(C: ArrayLike, degrees: bool = False, out: Array | None = None) ->
     >>> qn.dcm_to_ypr(qn.ypr_to_dcm([30, -20, 10], degrees=True), degrees=True).round(9)
     array([ 30., -20.,  10.])
     """
-    return _from_radians(_ext.dcm_to_ypr(C, out=out), degrees)
+    return from_radians(_ext.dcm_to_ypr(C, out=out), degrees)
 
 
+@gufunc(_ext.quat_rate)
 def quat_rate(q: ArrayLike, omega: ArrayLike, out: Array | None = None) -> Array:
     """Time derivative of the attitude quaternion from the body angular rate (AN002 §5).
 

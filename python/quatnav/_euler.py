@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _ext
-from ._attitude import _from_radians, _to_radians
+from ._api import from_radians, gufunc, to_radians
 
 __all__ = [
     "euler_to_quat",
@@ -48,6 +48,7 @@ def _for_seq(gufuncs: dict[str, Callable[..., Array]], seq: str) -> Callable[...
         ) from None
 
 
+@gufunc(_ext.quat_to_euler["XYZ"])
 def quat_to_euler(q: ArrayLike, seq: str, degrees: bool = False, out: Array | None = None) -> Array:
     """Euler angles of a quaternion for any of the 24 rotation sequences.
 
@@ -121,9 +122,10 @@ def quat_to_euler(q: ArrayLike, seq: str, degrees: bool = False, out: Array | No
     >>> qn.quat_to_euler(qn.euler_to_quat([0.3, 0.0, 0.2], "ZXZ"), "ZXZ").round(12)
     array([0.5, 0. , 0. ])
     """
-    return _from_radians(_for_seq(_QUAT_TO_EULER, seq)(q, out=out), degrees)
+    return from_radians(_for_seq(_QUAT_TO_EULER, seq)(q, out=out), degrees)
 
 
+@gufunc(_ext.euler_to_quat["XYZ"])
 def euler_to_quat(
     angles: ArrayLike, seq: str, degrees: bool = False, out: Array | None = None
 ) -> Array:
@@ -171,9 +173,10 @@ def euler_to_quat(
     >>> qn.euler_to_quat([0, 0, 90], "xyz", degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _for_seq(_EULER_TO_QUAT, seq)(_to_radians(angles, degrees), out=out)
+    return _for_seq(_EULER_TO_QUAT, seq)(to_radians(angles, degrees), out=out)
 
 
+@gufunc(_ext.gimbal_locked["XYZ"], "q", "tol")
 def gimbal_locked(
     q: ArrayLike,
     seq: str,
@@ -224,9 +227,10 @@ def gimbal_locked(
     >>> qn.gimbal_locked(q, "XYX", 0.1, degrees=True)
     array([False, False])
     """
-    return _for_seq(_ext.gimbal_locked, seq)(q, _to_radians(tol, degrees), out=out)
+    return _for_seq(_ext.gimbal_locked, seq)(q, to_radians(tol, degrees), out=out)
 
 
+@gufunc(_ext.quat_to_mrp)
 def quat_to_mrp(q: ArrayLike, out: Array | None = None) -> Array:
     """Modified Rodrigues parameters of a quaternion.
 
@@ -274,6 +278,7 @@ def quat_to_mrp(q: ArrayLike, out: Array | None = None) -> Array:
     return _ext.quat_to_mrp(q, out=out)
 
 
+@gufunc(_ext.mrp_to_quat)
 def mrp_to_quat(p: ArrayLike, out: Array | None = None) -> Array:
     """Quaternion of modified Rodrigues parameters.
 
@@ -305,6 +310,7 @@ def mrp_to_quat(p: ArrayLike, out: Array | None = None) -> Array:
     return _ext.mrp_to_quat(p, out=out)
 
 
+@gufunc(_ext.quat_to_gibbs)
 def quat_to_gibbs(q: ArrayLike, out: Array | None = None) -> Array:
     """Gibbs vector (classical Rodrigues parameters) of a quaternion.
 
@@ -349,6 +355,7 @@ def quat_to_gibbs(q: ArrayLike, out: Array | None = None) -> Array:
     return _ext.quat_to_gibbs(q, out=out)
 
 
+@gufunc(_ext.gibbs_to_quat)
 def gibbs_to_quat(g: ArrayLike, out: Array | None = None) -> Array:
     """Quaternion of a Gibbs vector (classical Rodrigues parameters).
 

@@ -11,12 +11,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _ext
+from ._api import Array, gufunc, to_radians
 
 __all__ = ["apply_delta_theta", "body_rate", "integrate", "propagate", "resample"]
 
-Array = NDArray[np.floating]
 
-
+@gufunc(_ext.body_rate)
 def body_rate(q: ArrayLike, qdot: ArrayLike, out: Array | None = None) -> Array:
     """Body angular rate from a quaternion and its time derivative.
 
@@ -45,6 +45,7 @@ def body_rate(q: ArrayLike, qdot: ArrayLike, out: Array | None = None) -> Array:
     return _ext.body_rate(q, qdot, out=out)
 
 
+@gufunc(_ext.propagate)
 def propagate(
     q: ArrayLike, omega: ArrayLike, dt: ArrayLike, method: str = "exp", out: Array | None = None
 ) -> Array:
@@ -94,6 +95,7 @@ def propagate(
 
 
 def _times(n: int, t: ArrayLike | None, dt: float | None) -> NDArray[np.float64]:
+    """The sample times of a series of ``n`` samples, given as ``t`` or as ``dt``."""
     if (t is None) == (dt is None):
         raise ValueError("give exactly one of t (sample times) and dt (uniform step)")
     if t is None:
@@ -108,12 +110,14 @@ def _times(n: int, t: ArrayLike | None, dt: float | None) -> NDArray[np.float64]
     return times
 
 
+@gufunc(_ext.integrate_rk4)
 def integrate(
     q0: ArrayLike,
     omega: ArrayLike,
+    *,
     t: ArrayLike | None = None,
     dt: float | None = None,
-    method: str = "rk4",
+    out: Array | None = None,
 ) -> Array:
     """Integrate a recorded body-rate series into the attitude at every sample time.
 
@@ -124,28 +128,36 @@ def integrate(
     omega : array_like, shape (..., n, 3)
         Body rate in rad/s at each sample time.
     t : array_like, shape (..., n), optional
-        Sample times in seconds, strictly increasing (need not be uniform).
+        Sample times of the series in seconds, strictly increasing (need not be
+        uniform). Give ``t`` or ``dt``, as in `resample`.
     dt : float, optional
-        Uniform sample interval in seconds, instead of ``t``.
-    method : {"rk4"}, default "rk4"
-        One classical Runge-Kutta step of AN002 §5 per sample interval.
+        Uniform sample interval in seconds, instead of ``t``: the samples are at
+        ``0, dt, 2 dt, ...``.
+    out : ndarray, shape (..., n, 4), optional
+        Where to write the result.
 
     Returns
     -------
     q : ndarray, shape (..., n, 4)
         Unit attitude at every sample time; ``q[..., 0, :] == normalize(q0)``.
 
+    Raises
+    ------
+    ValueError
+        If neither or both of ``t`` and ``dt`` are given, ``t`` is not strictly
+        increasing or does not have ``n`` samples, or ``dt`` is not positive.
+
     Notes
     -----
-    RK4 needs the rate halfway between samples, which a recording does not have.
-    It is taken from the polynomial of degree 5 through the six samples around the
-    interval (one-sided at the ends, lower degree for shorter series): the rate is
-    assumed smooth on the scale of a few samples, i.e. sampled well above its
-    bandwidth. A cubic through four samples is not enough: at 100 Hz it misses the
-    mid-step rate of a 2 Hz coning motion by 6e-6 of itself, which costs 1.4e-5 rad
-    in 10 s (linear interpolation: 5e-3 rad). With the quintic, the error of that
-    test (10° cone at 2 Hz, 10 s at 100 Hz) is 9e-7 rad, RK4's own, and it falls with
-    the fourth power of the interval.
+    One classical Runge-Kutta step of AN002 §5 per sample interval. RK4 needs the
+    rate halfway between samples, which a recording does not have. It is taken from
+    the polynomial of degree 5 through the six samples around the interval
+    (one-sided at the ends, lower degree for shorter series): the rate is assumed
+    smooth on the scale of a few samples, i.e. sampled well above its bandwidth. The
+    degree is what keeps RK4's own accuracy: for a 10° cone at 2 Hz, 10 s at 100 Hz,
+    the attitude error is 9e-7 rad and falls with the fourth power of the interval,
+    where a cubic through four samples would give 1.4e-5 rad and linear
+    interpolation 5e-3 rad.
 
     Examples
     --------
@@ -157,16 +169,28 @@ def integrate(
     >>> q = qn.integrate([0, 0, 0, 1], omega, dt=0.01)
     >>> qn.quat_to_ypr(q[-1], degrees=True).round(9)
     array([10.,  0.,  0.])
+
+    The same at the sample times a sensor stamped, written into an array of one's own:
+
+    >>> out = np.empty((101, 4))
+    >>> _ = qn.integrate([0, 0, 0, 1], omega, t=np.linspace(0.0, 1.0, 101), out=out)
+    >>> qn.quat_to_ypr(out[-1], degrees=True).round(9)
+    array([10.,  0.,  0.])
     """
-    if method != "rk4":
-        raise ValueError(f"method must be 'rk4', not {method!r}")
     w = np.asarray(omega)
     if w.ndim < 2 or w.shape[-1] != 3:
         raise ValueError(f"omega has shape {w.shape}; expected (..., n, 3)")
-    return _ext.integrate_rk4(q0, np.ascontiguousarray(w), _times(w.shape[-2], t, dt))
+    return _ext.integrate_rk4(q0, np.ascontiguousarray(w), _times(w.shape[-2], t, dt), out=out)
 
 
-def apply_delta_theta(q0: ArrayLike, dtheta: ArrayLike, coning: bool = True) -> Array:
+@gufunc(_ext.apply_delta_theta)
+def apply_delta_theta(
+    q0: ArrayLike,
+    dtheta: ArrayLike,
+    coning: bool = True,
+    degrees: bool = False,
+    out: Array | None = None,
+) -> Array:
     """Integrate angle increments (VectorNav's DeltaTheta) into attitudes.
 
     Parameters
@@ -174,12 +198,16 @@ def apply_delta_theta(q0: ArrayLike, dtheta: ArrayLike, coning: bool = True) -> 
     q0 : array_like, shape (..., 4)
         Attitude before the first increment, scalar-last.
     dtheta : array_like, shape (..., n, 3)
-        Angle increments in radians, body axes: the integral of the body rate over
-        each sample interval. (VectorNav sends degrees: pass ``np.radians`` of them.)
+        Angle increments in radians (degrees with ``degrees=True``), body axes: the
+        integral of the body rate over each sample interval.
     coning : bool, default True
         Add the rotation of the rate's axis within each interval (coning), from the
         neighbouring increments; ``False`` composes the increments as plain rotation
         vectors.
+    degrees : bool, default False
+        ``dtheta`` is in degrees, as VectorNav sends it.
+    out : ndarray, shape (..., n, 4), optional
+        Where to write the result.
 
     Returns
     -------
@@ -209,32 +237,46 @@ def apply_delta_theta(q0: ArrayLike, dtheta: ArrayLike, coning: bool = True) -> 
 
     Examples
     --------
-    Ten increments of 1 degree of roll:
+    Ten increments of 1 degree of roll, in degrees as VectorNav sends them:
 
     >>> import numpy as np
     >>> import quatnav as qn
-    >>> q = qn.apply_delta_theta([0, 0, 0, 1], np.tile(np.radians([1.0, 0, 0]), (10, 1)))
+    >>> q = qn.apply_delta_theta([0, 0, 0, 1], np.tile([1.0, 0, 0], (10, 1)), degrees=True)
     >>> qn.quat_to_ypr(q[-1], degrees=True).round(9)
     array([ 0.,  0., 10.])
     """
-    d = np.ascontiguousarray(dtheta)
+    d = np.ascontiguousarray(to_radians(dtheta, degrees))
     if coning:
-        return _ext.apply_delta_theta(q0, d)
-    return _ext.apply_delta_theta_plain(q0, d)
+        return _ext.apply_delta_theta(q0, d, out=out)
+    return _ext.apply_delta_theta_plain(q0, d, out=out)
 
 
-def resample(t: ArrayLike, q: ArrayLike, t_new: ArrayLike) -> Array:
+def resample(
+    q: ArrayLike,
+    t_new: ArrayLike,
+    *,
+    t: ArrayLike | None = None,
+    dt: float | None = None,
+    out: Array | None = None,
+) -> Array:
     """Interpolate an attitude time series onto new times (slerp between samples).
 
     Parameters
     ----------
-    t : array_like, shape (n,)
-        Sample times, strictly increasing.
     q : array_like, shape (n, 4)
-        Attitudes at those times, scalar-last; signs may flip from sample to sample
-        (each pair is interpolated on its shorter arc).
+        Attitudes of the series, scalar-last, n >= 2; signs may flip from sample to
+        sample (each pair is interpolated on its shorter arc).
     t_new : array_like, shape (m,)
-        Times to interpolate at, in the units of ``t``.
+        Times to interpolate at, on the clock of ``t`` (or from the first sample,
+        with ``dt``).
+    t : array_like, shape (n,), optional
+        Sample times of the series in seconds, strictly increasing (need not be
+        uniform). Give ``t`` or ``dt``, as in `integrate`.
+    dt : float, optional
+        Uniform sample interval in seconds, instead of ``t``: the samples are at
+        ``0, dt, 2 dt, ...``.
+    out : ndarray, shape (m, 4), optional
+        Where to write the result.
 
     Returns
     -------
@@ -242,26 +284,31 @@ def resample(t: ArrayLike, q: ArrayLike, t_new: ArrayLike) -> Array:
         Unit attitudes at ``t_new``, equal to ``±normalize(q[i])`` at ``t_new ==
         t[i]``. NaN for times outside ``[t[0], t[-1]]`` (no extrapolation).
 
+    Raises
+    ------
+    ValueError
+        If ``q`` is not of shape (n, 4) with n >= 2, or the times are invalid as in
+        `integrate`.
+
     Examples
     --------
     >>> import numpy as np
     >>> import quatnav as qn
     >>> q = qn.ypr_to_quat([[0, 0, 0], [90, 0, 0]], degrees=True)
-    >>> qn.quat_to_ypr(qn.resample([0.0, 1.0], q, [0.25, 2.0]), degrees=True).round(9)
+    >>> qn.quat_to_ypr(qn.resample(q, [0.25, 2.0], t=[0.0, 1.0]), degrees=True).round(9)
     array([[22.5,  0. ,  0. ],
            [ nan,  nan,  nan]])
+    >>> qn.quat_to_ypr(qn.resample(q, [0.5], dt=2.0), degrees=True).round(9)
+    array([[22.5,  0. ,  0. ]])
     """
-    times = np.asarray(t, dtype=np.float64)
     quats = np.asarray(q)
+    if quats.ndim != 2 or quats.shape[1] != 4 or quats.shape[0] < 2:
+        raise ValueError(f"q has shape {quats.shape}; expected (n, 4) with n >= 2")
+    times = _times(quats.shape[0], t, dt)
+    if times.ndim != 1:
+        raise ValueError(f"t has shape {times.shape}; expected ({quats.shape[0]},)")
     new = np.asarray(t_new, dtype=np.float64)
-    if times.ndim != 1 or quats.shape != (times.size, 4) or times.size < 2:
-        raise ValueError(
-            f"expected t of shape (n,) and q of shape (n, 4), n >= 2; got "
-            f"{times.shape} and {quats.shape}"
-        )
-    if not np.all(np.diff(times) > 0):
-        raise ValueError("t must be strictly increasing")
     i = np.clip(np.searchsorted(times, new, side="right") - 1, 0, times.size - 2)
     frac = (new - times[i]) / (times[i + 1] - times[i])
     frac = np.where((new >= times[0]) & (new <= times[-1]), frac, np.nan)
-    return _ext.slerp(quats[i], quats[i + 1], frac.astype(quats.dtype, copy=False))
+    return _ext.slerp(quats[i], quats[i + 1], frac.astype(quats.dtype, copy=False), out=out)

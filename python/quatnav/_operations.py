@@ -9,9 +9,10 @@ Quaternions are scalar-last ``[x, y, z, w]``; ``quat_to_dcm(q)`` maps reference
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from . import _ext
+from ._api import Array, from_radians, gufunc, to_radians
 
 __all__ = [
     "align",
@@ -28,9 +29,8 @@ __all__ = [
     "to_ref",
 ]
 
-Array = NDArray[np.floating]
 
-
+@gufunc(_ext.multiply)
 def multiply(p: ArrayLike, q: ArrayLike, out: Array | None = None) -> Array:
     """Compose two attitudes.
 
@@ -66,6 +66,7 @@ def multiply(p: ArrayLike, q: ArrayLike, out: Array | None = None) -> Array:
     return _ext.multiply(p, q, out=out)
 
 
+@gufunc(_ext.conjugate)
 def conjugate(q: ArrayLike, out: Array | None = None) -> Array:
     """The inverse attitude: ``[-x, -y, -z, w]``.
 
@@ -91,6 +92,7 @@ def conjugate(q: ArrayLike, out: Array | None = None) -> Array:
     return _ext.conjugate(q, out=out)
 
 
+@gufunc(_ext.normalize)
 def normalize(q: ArrayLike, canonical: bool = False, out: Array | None = None) -> Array:
     """Unit quaternion ``q/|q|``.
 
@@ -122,6 +124,7 @@ def normalize(q: ArrayLike, canonical: bool = False, out: Array | None = None) -
     return _ext.normalize(q, out=out)
 
 
+@gufunc(_ext.to_body)
 def to_body(q: ArrayLike, v_ref: ArrayLike, out: Array | None = None) -> Array:
     """A reference-frame vector in body axes: ``quat_to_dcm(q) @ v_ref``.
 
@@ -153,6 +156,7 @@ def to_body(q: ArrayLike, v_ref: ArrayLike, out: Array | None = None) -> Array:
     return _ext.to_body(q, v_ref, out=out)
 
 
+@gufunc(_ext.to_ref)
 def to_ref(q: ArrayLike, v_body: ArrayLike, out: Array | None = None) -> Array:
     """A body-frame vector in reference axes: ``quat_to_dcm(q).T @ v_body``.
 
@@ -183,13 +187,16 @@ def to_ref(q: ArrayLike, v_body: ArrayLike, out: Array | None = None) -> Array:
     return _ext.to_ref(q, v_body, out=out)
 
 
-def rotvec_to_quat(r: ArrayLike, out: Array | None = None) -> Array:
+@gufunc(_ext.rotvec_to_quat)
+def rotvec_to_quat(r: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Quaternion of a rotation vector ``r = angle * axis``.
 
     Parameters
     ----------
     r : array_like, shape (..., 3)
-        Rotation vector in radians.
+        Rotation vector in radians (degrees with ``degrees=True``).
+    degrees : bool, default False
+        ``r`` is in degrees.
     out : ndarray, shape (..., 4), optional
         Where to write the result.
 
@@ -205,17 +212,22 @@ def rotvec_to_quat(r: ArrayLike, out: Array | None = None) -> Array:
     >>> import quatnav as qn
     >>> qn.rotvec_to_quat([0, 0, np.pi / 2]).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
+    >>> qn.rotvec_to_quat([0, 0, 90], degrees=True).round(12)
+    array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.rotvec_to_quat(r, out=out)
+    return _ext.rotvec_to_quat(to_radians(r, degrees), out=out)
 
 
-def quat_to_rotvec(q: ArrayLike, out: Array | None = None) -> Array:
+@gufunc(_ext.quat_to_rotvec)
+def quat_to_rotvec(q: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
     """Rotation vector ``angle * axis`` of a quaternion, with the angle in [0, pi].
 
     Parameters
     ----------
     q : array_like, shape (..., 4)
         Quaternion in scalar-last order (x, y, z, w); treated as ``q/|q|``.
+    degrees : bool, default False
+        Return degrees instead of radians.
     out : ndarray, shape (..., 3), optional
         Where to write the result.
 
@@ -223,31 +235,40 @@ def quat_to_rotvec(q: ArrayLike, out: Array | None = None) -> Array:
     -------
     r : ndarray, shape (..., 3)
         The inverse of `rotvec_to_quat`: ``rotvec_to_quat(r) == ±q/|q|``, with full
-        relative precision for rotations as small as 1e-300 rad.
+        relative precision for rotations as small as 1e-300 rad; in radians (degrees
+        with ``degrees=True``).
 
     Examples
     --------
     >>> import quatnav as qn
     >>> qn.quat_to_rotvec(qn.rotvec_to_quat([1e-12, 0, 0]))
     array([1.e-12, 0.e+00, 0.e+00])
+    >>> qn.quat_to_rotvec([0, 0, 1, 1], degrees=True).round(12)
+    array([ 0.,  0., 90.])
     """
-    return _ext.quat_to_rotvec(q, out=out)
+    return from_radians(_ext.quat_to_rotvec(q, out=out), degrees)
 
 
-def angle_between(p: ArrayLike, q: ArrayLike, out: Array | None = None) -> Array:
+@gufunc(_ext.angle_between)
+def angle_between(
+    p: ArrayLike, q: ArrayLike, degrees: bool = False, out: Array | None = None
+) -> Array:
     """Rotation angle between two attitudes, in [0, pi].
 
     Parameters
     ----------
     p, q : array_like, shape (..., 4)
         Quaternions in scalar-last order; each treated as unit, either sign.
+    degrees : bool, default False
+        Return degrees (in [0, 180]) instead of radians.
     out : ndarray, shape (...), optional
         Where to write the result.
 
     Returns
     -------
     angle : ndarray, shape (...)
-        The angle of the rotation that takes one attitude to the other, in radians.
+        The angle of the rotation that takes one attitude to the other, in radians
+        (degrees with ``degrees=True``).
 
     Notes
     -----
@@ -264,12 +285,13 @@ def angle_between(p: ArrayLike, q: ArrayLike, out: Array | None = None) -> Array
     >>> import quatnav as qn
     >>> p = qn.ypr_to_quat([10, 0, 0], degrees=True)
     >>> q = qn.ypr_to_quat([10, 0, 1e-8], degrees=True)
-    >>> float(np.degrees(qn.angle_between(p, q)))
+    >>> float(qn.angle_between(p, q, degrees=True))
     1e-08
     """
-    return _ext.angle_between(p, q, out=out)
+    return from_radians(_ext.angle_between(p, q, out=out), degrees)
 
 
+@gufunc(_ext.slerp)
 def slerp(p: ArrayLike, q: ArrayLike, t: ArrayLike, out: Array | None = None) -> Array:
     """Spherical linear interpolation between two attitudes, on the shorter arc.
 
@@ -314,6 +336,7 @@ def _weights(weights: ArrayLike | None, like: np.ndarray) -> Array:
     return np.broadcast_to(np.asarray(weights, dtype=dtype), like.shape[:-1])
 
 
+@gufunc(_ext.mean)
 def mean(
     q: ArrayLike, weights: ArrayLike | None = None, axis: int = 0, out: Array | None = None
 ) -> Array:
@@ -369,6 +392,7 @@ def mean(
     return _ext.mean(quats, _weights(w, quats), out=out)
 
 
+@gufunc(_ext.align)
 def align(
     v_ref: ArrayLike,
     v_body: ArrayLike,
@@ -417,7 +441,9 @@ def align(
     return _ext.align(r, b, _weights(weights, r), out=out)
 
 
-def random(n: int | tuple[int, ...], rng: np.random.Generator | None = None) -> Array:
+def random(
+    n: int | tuple[int, ...], rng: np.random.Generator | None = None, out: Array | None = None
+) -> Array:
     """Uniformly distributed random attitudes.
 
     Parameters
@@ -427,6 +453,8 @@ def random(n: int | tuple[int, ...], rng: np.random.Generator | None = None) -> 
     rng : numpy.random.Generator, optional
         The source of randomness (default: a new ``np.random.default_rng()``); pass a
         seeded one for reproducible results.
+    out : ndarray, shape (n, 4) or (*n, 4), optional
+        Where to write the result.
 
     Returns
     -------
@@ -444,4 +472,4 @@ def random(n: int | tuple[int, ...], rng: np.random.Generator | None = None) -> 
     """
     rng = np.random.default_rng() if rng is None else rng
     shape = (n,) if np.isscalar(n) else tuple(n)
-    return _ext.normalize_canonical(rng.standard_normal((*shape, 4)))
+    return _ext.normalize_canonical(rng.standard_normal((*shape, 4)), out=out)

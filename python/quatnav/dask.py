@@ -57,7 +57,6 @@ from __future__ import annotations
 import functools
 import inspect
 import os
-import re
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
@@ -72,45 +71,11 @@ try:
 except ImportError as e:  # pragma: no cover - the dask extra is missing
     raise ImportError("quatnav.dask needs dask: pip install 'quatnav[dask]'") from e
 
-from . import _attitude, _euler, _kinematics, _operations
-from ._convert import LogSummary, UsageError, convert, outputs_of
+import quatnav
 
-__all__ = [
-    "UNSUPPORTED",
-    "LogSummary",
-    "align",
-    "angle_between",
-    "apply_delta_theta",
-    "axis_angle_to_quat",
-    "body_rate",
-    "conjugate",
-    "convert_logs",
-    "dcm_to_quat",
-    "dcm_to_ypr",
-    "euler_to_quat",
-    "gibbs_to_quat",
-    "gimbal_locked",
-    "integrate",
-    "mean",
-    "mrp_to_quat",
-    "multiply",
-    "normalize",
-    "propagate",
-    "quat_rate",
-    "quat_to_axis_angle",
-    "quat_to_dcm",
-    "quat_to_euler",
-    "quat_to_gibbs",
-    "quat_to_mrp",
-    "quat_to_rotvec",
-    "quat_to_ypr",
-    "rotvec_to_quat",
-    "slerp",
-    "to_body",
-    "to_ref",
-    "ypr_to_dcm",
-    "ypr_to_quat",
-]
+from . import _api, _operations
+from ._api import Core
+from ._convert import LogSummary, UsageError, convert, outputs_of
 
 #: The functions of quatnav without a dask version, and why.
 UNSUPPORTED: dict[str, str] = {
@@ -133,24 +98,6 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-Core = tuple[int | str, ...]
-
-
-def _cores(side: str) -> list[Core]:
-    """``"(4),(n,3)"`` as ``[(4,), ("n", 3)]``."""
-    return [
-        tuple(int(d) if d.isdigit() else d for d in arg.split(",") if d)
-        for arg in re.findall(r"\(([^)]*)\)", side)
-    ]
-
-
-@functools.cache
-def _parse(signature: str) -> tuple[list[Core], list[Core]]:
-    """The input and output cores of ``"(4),(n,3)->(n,4)"``."""
-    ins, outs = signature.replace(" ", "").split("->")
-    return _cores(ins), _cores(outs)
-
-
 @functools.cache
 def _dask_signature(signature: str) -> tuple[str, dict[str, int]]:
     """``signature`` for `dask.array.apply_gufunc`, and its ``output_sizes``.
@@ -161,7 +108,7 @@ def _dask_signature(signature: str) -> tuple[str, dict[str, int]]:
     fixed size gets a name of its own, the outputs' with their sizes; numpy checks the
     inputs' sizes (see `_apply`). Named dimensions (``n``) stay shared.
     """
-    ins, outs = _parse(signature)
+    ins, outs = _api.parse(signature)
     sizes: dict[str, int] = {}
 
     def side(cores: list[Core], prefix: str) -> str:
@@ -199,7 +146,7 @@ def _apply(
     kwargs: dict[str, Any],
 ) -> Any:
     """``func`` on every block of ``arrays`` (dask or array_like), lazily."""
-    ins, _ = _parse(signature)
+    ins, _ = _api.parse(signature)
     dask_signature, output_sizes = _dask_signature(signature)
     prepared = []
     for name, a, core in zip(names, arrays, ins, strict=True):
@@ -287,15 +234,18 @@ def _example(
     return "\n".join(out)
 
 
-def _gufunc(func: Callable[..., Any], signature: str, example: str = "") -> Callable[..., Any]:
-    """The dask version of ``func``, whose array arguments have the cores of ``signature``.
+def _gufunc(func: Callable[..., Any], example: str = "") -> Callable[..., Any]:
+    """The dask version of the gufunc-backed public function ``func``.
 
-    ``example`` is the keywords its doctest passes (e.g. ``"degrees=True"``).
+    Its dask arrays are the leading array parameters of ``func``, with the cores of its
+    gufunc's signature (`quatnav._api.signature`); its other parameters apply to every
+    block alike. ``example`` is the keywords its doctest passes (e.g. ``"degrees=True"``).
     """
-    ins, outs = _parse(signature)
+    signature = _api.signature(func, leading=True)
+    ins, outs = _api.parse(signature)
     name = func.__name__
     parameters = [p for p in inspect.signature(func).parameters.values() if p.name != "out"]
-    arrays = [p.name for p in parameters[: len(ins)]]
+    arrays = _api.array_params(func, leading=True)
     dask_array = "da.Array | ArrayLike"
     returns = "da.Array" if len(outs) == 1 else f"tuple[{', '.join(['da.Array'] * len(outs))}]"
     call_signature = inspect.Signature(
@@ -378,39 +328,33 @@ def _docstring(
     return "\n".join(lines)
 
 
-# The table: each public gufunc-backed function of quatnav, with the cores of its
-# array arguments (those before its keywords) and of its outputs, as in the README.
-# Fixed sizes are the output sizes dask is given; n is a series axis.
-axis_angle_to_quat = _gufunc(_attitude.axis_angle_to_quat, "(3),()->(4)")
-quat_to_axis_angle = _gufunc(_attitude.quat_to_axis_angle, "(4)->(3),()")
-quat_to_ypr = _gufunc(_attitude.quat_to_ypr, "(4)->(3)", "degrees=True")
-ypr_to_quat = _gufunc(_attitude.ypr_to_quat, "(3)->(4)", "degrees=True")
-quat_to_dcm = _gufunc(_attitude.quat_to_dcm, "(4)->(3,3)")
-dcm_to_quat = _gufunc(_attitude.dcm_to_quat, "(3,3)->(4)", "orthonormalize=True")
-ypr_to_dcm = _gufunc(_attitude.ypr_to_dcm, "(3)->(3,3)")
-dcm_to_ypr = _gufunc(_attitude.dcm_to_ypr, "(3,3)->(3)")
-quat_rate = _gufunc(_attitude.quat_rate, "(4),(3)->(4)")
-multiply = _gufunc(_operations.multiply, "(4),(4)->(4)")
-conjugate = _gufunc(_operations.conjugate, "(4)->(4)")
-normalize = _gufunc(_operations.normalize, "(4)->(4)", "canonical=True")
-to_body = _gufunc(_operations.to_body, "(4),(3)->(3)")
-to_ref = _gufunc(_operations.to_ref, "(4),(3)->(3)")
-rotvec_to_quat = _gufunc(_operations.rotvec_to_quat, "(3)->(4)")
-quat_to_rotvec = _gufunc(_operations.quat_to_rotvec, "(4)->(3)")
-angle_between = _gufunc(_operations.angle_between, "(4),(4)->()")
-slerp = _gufunc(_operations.slerp, "(4),(4),()->(4)")
-body_rate = _gufunc(_kinematics.body_rate, "(4),(4)->(3)")
-propagate = _gufunc(_kinematics.propagate, "(4),(3),()->(4)", "method='rk4'")
-align = _gufunc(_operations.align, "(n,3),(n,3)->(4)")
-integrate = _gufunc(_kinematics.integrate, "(4),(n,3)->(n,4)", "dt=0.01")
-apply_delta_theta = _gufunc(_kinematics.apply_delta_theta, "(4),(n,3)->(n,4)")
-quat_to_euler = _gufunc(_euler.quat_to_euler, "(4)->(3)", "seq='XYZ', degrees=True")
-euler_to_quat = _gufunc(_euler.euler_to_quat, "(3)->(4)", "seq='zxz'")
-gimbal_locked = _gufunc(_euler.gimbal_locked, "(4)->()", "seq='ZYX', tol=0.5")
-quat_to_mrp = _gufunc(_euler.quat_to_mrp, "(4)->(3)")
-mrp_to_quat = _gufunc(_euler.mrp_to_quat, "(3)->(4)")
-quat_to_gibbs = _gufunc(_euler.quat_to_gibbs, "(4)->(3)")
-gibbs_to_quat = _gufunc(_euler.gibbs_to_quat, "(3)->(4)")
+# The keywords each generated doctest passes, where the defaults would show less.
+_EXAMPLE_KEYWORDS = {
+    "quat_to_ypr": "degrees=True",
+    "ypr_to_quat": "degrees=True",
+    "dcm_to_quat": "orthonormalize=True",
+    "normalize": "canonical=True",
+    "propagate": "method='rk4'",
+    "integrate": "dt=0.01",
+    "quat_to_euler": "seq='XYZ', degrees=True",
+    "euler_to_quat": "seq='zxz'",
+    "gimbal_locked": "seq='ZYX', tol=0.5",
+}
+# mean takes an axis of samples where its gufunc has a series core: written out below.
+_BY_HAND = {"mean"}
+
+# The dask version of every public function of quatnav that wraps a gufunc of the core,
+# with the cores of that gufunc's own signature.
+_GENERATED = [
+    name
+    for name in quatnav.__all__
+    if hasattr(getattr(quatnav, name), "gufunc") and name not in _BY_HAND
+]
+globals().update(
+    {name: _gufunc(getattr(quatnav, name), _EXAMPLE_KEYWORDS.get(name, "")) for name in _GENERATED}
+)
+
+__all__ = sorted([*_GENERATED, *_BY_HAND, "UNSUPPORTED", "LogSummary", "convert_logs"])
 
 
 def mean(q: da.Array | ArrayLike, weights: ArrayLike | None = None, axis: int = 0) -> da.Array:
@@ -462,7 +406,8 @@ def mean(q: da.Array | ArrayLike, weights: ArrayLike | None = None, axis: int = 
     if not -lead <= axis < lead:
         raise ValueError(f"axis {axis} is not one of the {lead} leading axes of q")
     moved = da.moveaxis(quats, axis % lead, -2)
-    return _apply(_operations.mean, "(n,4)->(4)", ["q"], [moved], {"weights": weights, "axis": -1})
+    signature = _api.signature(_operations.mean)
+    return _apply(_operations.mean, signature, ["q"], [moved], {"weights": weights, "axis": -1})
 
 
 def _convert_task(

@@ -19,8 +19,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from ._api import Array, into
 from ._attitude import quat_to_ypr
 from ._operations import multiply, normalize
 
@@ -36,8 +37,6 @@ __all__ = [
     "to_scalar_first",
     "to_scipy",
 ]
-
-Array = NDArray[np.floating]
 
 _S = float(np.sqrt(0.5))
 # Both frame changes are half turns, written as quatnav quaternions ("B relative to A").
@@ -59,18 +58,20 @@ def _float_array(q: ArrayLike) -> Array:
     return arr
 
 
-def to_scalar_first(q: ArrayLike) -> Array:
+def to_scalar_first(q: ArrayLike, out: Array | None = None) -> Array:
     """Reorder quatnav quaternions ``[x, y, z, w]`` to scalar-first ``[w, x, y, z]``.
 
     Parameters
     ----------
     q : array_like, shape (..., 4)
         Quaternions in quatnav's scalar-last order (x, y, z, w).
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
 
     Returns
     -------
     ndarray, shape (..., 4)
-        A new array ``[w, x, y, z]``: the same four numbers, nothing normalized and no
+        A new array (or ``out``) ``[w, x, y, z]``: the same four numbers, nothing normalized and no
         sign changed. Floating inputs keep their dtype; others become float64.
 
     See Also
@@ -103,10 +104,10 @@ def to_scalar_first(q: ArrayLike) -> Array:
     array([[1., 0., 0., 0.],
            [0., 1., 0., 0.]])
     """
-    return _float_array(q)[..., [3, 0, 1, 2]]
+    return into(out, _float_array(q)[..., [3, 0, 1, 2]])
 
 
-def from_scalar_first(q: ArrayLike) -> Array:
+def from_scalar_first(q: ArrayLike, out: Array | None = None) -> Array:
     """Reorder scalar-first quaternions ``[w, x, y, z]`` to quatnav's ``[x, y, z, w]``.
 
     Parameters
@@ -114,11 +115,13 @@ def from_scalar_first(q: ArrayLike) -> Array:
     q : array_like, shape (..., 4)
         Quaternions in scalar-first order (w, x, y, z), e.g. from MATLAB,
         numpy-quaternion, pyquaternion or transforms3d.
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
 
     Returns
     -------
     ndarray, shape (..., 4)
-        A new array ``[x, y, z, w]``: the same four numbers, nothing normalized and no
+        A new array (or ``out``) ``[x, y, z, w]``: the same four numbers, nothing normalized and no
         sign changed. Floating inputs keep their dtype; others become float64.
 
     See Also
@@ -136,7 +139,7 @@ def from_scalar_first(q: ArrayLike) -> Array:
     >>> qn.quat_to_ypr(q).round(3)
     array([0.785, 0.1  , 0.   ])
     """
-    return _float_array(q)[..., [1, 2, 3, 0]]
+    return into(out, _float_array(q)[..., [1, 2, 3, 0]])
 
 
 def to_scipy(q: ArrayLike) -> Rotation:
@@ -193,7 +196,7 @@ def to_scipy(q: ArrayLike) -> Rotation:
     return Rotation.from_quat(np.asarray(q))
 
 
-def from_scipy(r: Rotation, canonical: bool = False) -> Array:
+def from_scipy(r: Rotation, canonical: bool = False, out: Array | None = None) -> Array:
     """quatnav quaternions of a `scipy.spatial.transform.Rotation`.
 
     Parameters
@@ -205,6 +208,8 @@ def from_scipy(r: Rotation, canonical: bool = False) -> Array:
         Choose the sign with `quatnav.normalize`'s rule (``w >= 0``, and where
         ``w == 0`` the first non-zero component positive), so that each attitude gives
         one quaternion whatever scipy holds.
+    out : ndarray, shape r.as_quat().shape, optional
+        Where to write the result.
 
     Returns
     -------
@@ -239,20 +244,20 @@ def from_scipy(r: Rotation, canonical: bool = False) -> Array:
     array([0. , 0. , 0.6, 0.8])
     """
     q = np.asarray(r.as_quat())
-    return normalize(q, canonical=True) if canonical else q
+    return normalize(q, canonical=True, out=out) if canonical else into(out, q)
 
 
-def _ned_frd_enu_flu_swap(q: ArrayLike) -> Array:
+def _ned_frd_enu_flu_swap(q: ArrayLike, out: Array | None) -> Array:
     # FLU rel. ENU = (FLU rel. FRD) composed with (FRD rel. NED) composed with (NED rel.
     # ENU). The way back would use the two constants' conjugates, but the conjugate of a
     # half turn is its negative and the two signs cancel: the map is its own inverse, and
     # this one formula serves both directions.
     arr = _float_array(q)
     dtype = np.float32 if arr.dtype == np.float32 else np.float64
-    return multiply(multiply(_Q_FLU_FRD.astype(dtype), arr), _Q_NED_ENU.astype(dtype))
+    return multiply(multiply(_Q_FLU_FRD.astype(dtype), arr), _Q_NED_ENU.astype(dtype), out=out)
 
 
-def ned_frd_to_enu_flu(q: ArrayLike) -> Array:
+def ned_frd_to_enu_flu(q: ArrayLike, out: Array | None = None) -> Array:
     """A VectorNav attitude (FRD body in NED) as a ROS orientation (FLU body in ENU).
 
     Parameters
@@ -261,6 +266,8 @@ def ned_frd_to_enu_flu(q: ArrayLike) -> Array:
         quatnav quaternions in scalar-last order (x, y, z, w) of the body axes
         forward-right-down (FRD) relative to north-east-down (NED): what a VectorNav
         sensor reports.
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
 
     Returns
     -------
@@ -313,10 +320,10 @@ def ned_frd_to_enu_flu(q: ArrayLike) -> Array:
     >>> interop.ros_ypr(q_ros, degrees=True).round(12)
     array([ 60., -10.,   5.])
     """
-    return _ned_frd_enu_flu_swap(q)
+    return _ned_frd_enu_flu_swap(q, out)
 
 
-def enu_flu_to_ned_frd(q_ros: ArrayLike) -> Array:
+def enu_flu_to_ned_frd(q_ros: ArrayLike, out: Array | None = None) -> Array:
     """A ROS orientation (FLU body in ENU) as a VectorNav attitude (FRD body in NED).
 
     Parameters
@@ -325,6 +332,8 @@ def enu_flu_to_ned_frd(q_ros: ArrayLike) -> Array:
         ROS orientations: the ``x, y, z, w`` fields of a ``geometry_msgs/Quaternion``
         of ``base_link`` (forward-left-up, REP 103) in an east-north-up world frame,
         Hamilton's product, rotating ``base_link`` vectors into the world frame.
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
 
     Returns
     -------
@@ -355,7 +364,7 @@ def enu_flu_to_ned_frd(q_ros: ArrayLike) -> Array:
     >>> qn.quat_to_ypr(interop.enu_flu_to_ned_frd(q_ros), degrees=True).round(12) + 0.0
     array([30.,  0.,  0.])
     """
-    return _ned_frd_enu_flu_swap(q_ros)
+    return _ned_frd_enu_flu_swap(q_ros, out)
 
 
 def ros_ypr(q_ros: ArrayLike, degrees: bool = False, out: Array | None = None) -> Array:
