@@ -80,7 +80,7 @@ from ._convert import LogSummary, UsageError, convert, outputs_of
 #: The functions of quatnav without a dask version, and why.
 UNSUPPORTED: dict[str, str] = {
     "resample": (
-        "its output blocks are new times, each of which needs the whole (t, q) series, "
+        "its output blocks are new times, each of which needs the whole series (q and its times), "
         "which is no core dimension of a gufunc; resample with numpy, or call "
         "quatnav.dask.slerp on the neighbouring samples"
     ),
