@@ -112,6 +112,18 @@ def test_api_shape_degrees_delta_theta(rng: np.random.Generator, coning: bool) -
 # -- out= on the functions that gained it ---------------------------------------------
 
 
+GAINED_OUT = [
+    "integrate",
+    "apply_delta_theta",
+    "resample",
+    "random",
+    "to_scalar_first",
+    "from_scalar_first",
+    "ned_frd_to_enu_flu",
+    "enu_flu_to_ned_frd",
+]
+
+
 def _series(rng: np.random.Generator) -> dict[str, tuple[Callable[..., Any], tuple, dict]]:
     """The calls that gained out=, each with its arguments."""
     q = qn.random(8, rng)
@@ -127,19 +139,7 @@ def _series(rng: np.random.Generator) -> dict[str, tuple[Callable[..., Any], tup
     }
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        "integrate",
-        "apply_delta_theta",
-        "resample",
-        "random",
-        "to_scalar_first",
-        "from_scalar_first",
-        "ned_frd_to_enu_flu",
-        "enu_flu_to_ned_frd",
-    ],
-)
+@pytest.mark.parametrize("name", GAINED_OUT)
 def test_api_shape_out_written_and_returned(rng: np.random.Generator, name: str) -> None:
     func, args, kwargs = _series(rng)[name]
     if name == "random":  # the same draws again
@@ -156,19 +156,7 @@ def test_api_shape_out_written_and_returned(rng: np.random.Generator, name: str)
     np.testing.assert_allclose(out32, expected, rtol=1e-6, atol=1e-7)
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        "integrate",
-        "apply_delta_theta",
-        "resample",
-        "random",
-        "to_scalar_first",
-        "from_scalar_first",
-        "ned_frd_to_enu_flu",
-        "enu_flu_to_ned_frd",
-    ],
-)
+@pytest.mark.parametrize("name", GAINED_OUT)
 def test_api_shape_out_checked(rng: np.random.Generator, name: str) -> None:
     func, args, kwargs = _series(rng)[name]
     shape = np.shape(func(*args, **kwargs))
