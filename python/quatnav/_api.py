@@ -40,7 +40,13 @@ def from_radians(angles: Any, degrees: bool) -> Any:
 def into(out: np.ndarray | None, result: np.ndarray) -> np.ndarray:
     """``result``, or ``result`` written into ``out`` and ``out`` returned, with the rules
     of a gufunc's ``out=``: ``result`` must broadcast to its shape and cast to its dtype
-    with ``casting="same_kind"``, else numpy's ValueError or TypeError says why."""
+    with ``casting="same_kind"``, else numpy's ValueError or TypeError says why.
+
+    >>> import numpy as np
+    >>> out = np.zeros((2, 4), np.float32)
+    >>> into(out, np.array([0.0, 0.0, 0.0, 1.0])) is out
+    True
+    """
     if out is None:
         return result
     np.copyto(out, result, casting="same_kind")
@@ -77,7 +83,11 @@ def _cores(side: str) -> list[Core]:
 
 @functools.cache
 def parse(signature: str) -> tuple[list[Core], list[Core]]:
-    """The input and output cores of ``"(4),(n,3)->(n,4)"``."""
+    """The input and output cores of a gufunc signature.
+
+    >>> parse("(4),(n,3)->(n,4)")
+    ([(4,), ('n', 3)], [('n', 4)])
+    """
     ins, outs = signature.replace(" ", "").split("->")
     return _cores(ins), _cores(outs)
 
@@ -104,7 +114,14 @@ def array_params(func: Callable[..., Any], leading: bool = False) -> list[str]:
 def signature(func: Callable[..., Any], leading: bool = False) -> str:
     """The core signature of the public function ``func`` over `array_params`: its
     gufunc's signature restricted to those inputs, e.g. ``"(n,3),(n,3)->(4)"`` for
-    `quatnav.align`, whose gufunc also takes the weights ``(n)``."""
+    `quatnav.align`, whose gufunc also takes the weights ``(n)``.
+
+    >>> import quatnav as qn
+    >>> qn.align.gufunc.signature, signature(qn.align)
+    ('(n,3),(n,3),(n)->(4)', '(n,3),(n,3)->(4)')
+    >>> signature(qn.gimbal_locked), signature(qn.gimbal_locked, leading=True)
+    ('(4),()->()', '(4)->()')
+    """
     ins, outs = parse(func.gufunc.signature)  # type: ignore[attr-defined]
     mapped = func.gufunc_params  # type: ignore[attr-defined]
     used = [ins[mapped.index(name)] for name in array_params(func, leading)]
