@@ -47,7 +47,7 @@ def main() -> None:
     q_back = qn.dcm_to_quat(C)  # AN002 §4, largest pivot
     ypr = qn.quat_to_ypr(q, degrees=True)  # AN002 §2
     ypr_from_dcm = qn.dcm_to_ypr(C, degrees=True)
-    axis, angle = qn.quat_to_axis_angle(q)
+    axis, angle = qn.quat_to_axis_angle(q, degrees=True)
     qdot = qn.quat_rate(q, BODY_RATE)  # AN002 §5
 
     np.set_printoptions(precision=6, suppress=True, sign=" ")
@@ -63,7 +63,7 @@ def main() -> None:
         quat = " ".join(f"{v:10.7f}" for v in q[i])
         angles = " ".join(f"{v:11.6f}" for v in ypr[i])
         ax = " ".join(f"{v:8.5f}" for v in axis[i])
-        print(f"{name:<26}{quat:<44}{angles:<36}{ax:<27}{np.degrees(angle[i]):9.4f}")
+        print(f"{name:<26}{quat:<44}{angles:<36}{ax:<27}{angle[i]:9.4f}")
 
     print("\nround trips (max abs differences; quaternions compared up to sign)")
     sign = np.where(np.sum(q_back * q, axis=-1, keepdims=True) < 0, -1.0, 1.0)
@@ -74,7 +74,7 @@ def main() -> None:
     )
     print(
         "  axis_angle_to_quat(axis, angle) - q   : "
-        f"{np.abs(qn.axis_angle_to_quat(axis, angle) - q).max():.1e}"
+        f"{np.abs(qn.axis_angle_to_quat(axis, angle, degrees=True) - q).max():.1e}"
     )
 
     print("\nDCM of 'climb 30, bank 45' (v_body = C v_ref, rows = body axes in NED):")
