@@ -827,3 +827,27 @@ def test_dcm_to_ypr_matches_sensor(gnss_records: Records, dtype: type, angle_err
     got = qn.dcm_to_ypr(gnss_records.dcm.astype(dtype), degrees=True)
     err = np.degrees(angle_err(np.radians(got), np.radians(gnss_records.ypr_deg)))
     assert_within_sensor(err, angle_tolerance_deg(gnss_records.ypr_deg, dtype), "yaw/pitch/roll")
+
+
+# --- degrees= -----------------------------------------------------------------
+
+
+def test_axis_angle_degrees(rng: np.random.Generator) -> None:
+    axis, angle_deg = rng.standard_normal((50, 3)), rng.uniform(-400, 400, 50)
+    np.testing.assert_array_equal(
+        qn.axis_angle_to_quat(axis, angle_deg, degrees=True),
+        qn.axis_angle_to_quat(axis, np.radians(angle_deg)),
+    )
+    q = qn.random(50, rng)
+    got_axis, got_angle = qn.quat_to_axis_angle(q, degrees=True)
+    rad_axis, rad_angle = qn.quat_to_axis_angle(q)
+    np.testing.assert_array_equal(got_axis, rad_axis)
+    np.testing.assert_array_equal(got_angle, np.degrees(rad_angle))
+    assert np.all((got_angle >= 0) & (got_angle <= 180))
+
+
+def test_quat_to_axis_angle_degrees_into_out() -> None:
+    out = (np.empty((2, 3)), np.empty(2))
+    got = qn.quat_to_axis_angle([[0, 0, 1, 1], [1, 0, 0, 0]], degrees=True, out=out)
+    assert got[0] is out[0] and got[1] is out[1]
+    np.testing.assert_allclose(out[1], [90, 180], rtol=1e-15)

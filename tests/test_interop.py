@@ -384,3 +384,17 @@ def test_scipy_import_is_lazy() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+# --- out= ---------------------------------------------------------------------
+
+
+def test_from_scipy_out() -> None:
+    from scipy.spatial.transform import Rotation
+
+    r = Rotation.from_quat([[0, 0, -0.6, -0.8], [0, 0, 0.6, 0.8]])
+    out = np.empty((2, 4))
+    assert interop.from_scipy(r, out=out) is out
+    np.testing.assert_array_equal(out, interop.from_scipy(r))
+    assert interop.from_scipy(r, canonical=True, out=out) is out
+    np.testing.assert_array_equal(out, [[0, 0, 0.6, 0.8], [0, 0, 0.6, 0.8]])

@@ -42,6 +42,7 @@ from the definitions and the documented algorithms) are in helpers.py.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import Any
 
@@ -518,3 +519,51 @@ def test_resample_outside_is_nan(rng: np.random.Generator) -> None:
 def test_resample_rejects_unordered_times(t: np.ndarray) -> None:
     with pytest.raises(ValueError):
         qn.resample(np.tile(IDENTITY, (4, 1)), [0.5], t=t)
+
+
+# --- degrees= and the time arguments ------------------------------------------
+
+
+@pytest.mark.parametrize("coning", [True, False])
+def test_delta_theta_degrees(rng: np.random.Generator, coning: bool) -> None:
+    d_deg = rng.normal(0, 0.5, (3, 40, 3))
+    np.testing.assert_array_equal(
+        qn.apply_delta_theta([0, 0, 0, 1], d_deg, coning=coning, degrees=True),
+        qn.apply_delta_theta([0, 0, 0, 1], np.radians(d_deg), coning=coning),
+    )
+
+
+def test_time_arguments_of_integrate_and_resample_alike() -> None:
+    for func in (qn.integrate, qn.resample):
+        params = inspect.signature(func).parameters
+        for name in ("t", "dt"):
+            assert params[name].kind is inspect.Parameter.KEYWORD_ONLY, func.__name__
+            assert params[name].default is None, func.__name__
+
+
+def test_time_arguments_of_integrate_and_resample_same_meaning(rng: np.random.Generator) -> None:
+    q = qn.integrate([0, 0, 0, 1], rng.normal(0, 1, (30, 3)), dt=0.05)
+    t_new = np.linspace(0.0, 29 * 0.05, 77)
+    np.testing.assert_array_equal(
+        qn.resample(q, t_new, dt=0.05), qn.resample(q, t_new, t=0.05 * np.arange(30))
+    )
+    for func, args in ((qn.integrate, ([0, 0, 0, 1], np.zeros((30, 3)))), (qn.resample, (q, [0]))):
+        with pytest.raises(ValueError, match="exactly one of t"):
+            func(*args)
+        with pytest.raises(ValueError, match="exactly one of t"):
+            func(*args, t=np.arange(30.0), dt=1.0)
+        with pytest.raises(ValueError, match="strictly increasing"):
+            func(*args, t=np.r_[np.arange(29.0), 5.0])
+        with pytest.raises(ValueError, match="positive"):
+            func(*args, dt=0.0)
+        with pytest.raises(TypeError):  # times are keywords: no silent mix-up of the order
+            func(*args, np.arange(30.0))
+
+
+def test_resample_rejects_bad_series() -> None:
+    with pytest.raises(ValueError, match=r"expected \(n, 4\)"):
+        qn.resample(np.zeros((1, 4)), [0.0], dt=1.0)
+    with pytest.raises(ValueError, match=r"expected \(n, 4\)"):
+        qn.resample(np.zeros((5, 3)), [0.0], dt=1.0)
+    with pytest.raises(ValueError, match="sample times"):
+        qn.resample(np.zeros((5, 4)), [0.0], t=np.arange(4.0))

@@ -815,3 +815,29 @@ def test_random_is_uniform() -> None:
         for comp in body.T:
             assert stats.kstest(comp, stats.uniform(-1, 2).cdf).pvalue > 1e-3
     np.testing.assert_allclose(q.T @ q / n, np.eye(4) / 4, rtol=0, atol=0.01)
+
+
+# --- degrees= -----------------------------------------------------------------
+
+
+def test_rotvec_degrees(rng: np.random.Generator) -> None:
+    r_deg = rng.uniform(-170, 170, (50, 3))
+    np.testing.assert_array_equal(
+        qn.rotvec_to_quat(r_deg, degrees=True), qn.rotvec_to_quat(np.radians(r_deg))
+    )
+    q = qn.random(50, rng)
+    np.testing.assert_array_equal(
+        qn.quat_to_rotvec(q, degrees=True), np.degrees(qn.quat_to_rotvec(q))
+    )
+
+
+def test_angle_between_degrees(rng: np.random.Generator) -> None:
+    p, q = qn.random(50, rng), qn.random(50, rng)
+    np.testing.assert_array_equal(
+        qn.angle_between(p, q, degrees=True), np.degrees(qn.angle_between(p, q))
+    )
+    single = qn.angle_between([0, 0, 0, 1], [0, 0, 1, 1], degrees=True)  # a 0-d result
+    assert np.ndim(single) == 0 and float(single) == pytest.approx(90, rel=1e-15)
+    out = np.empty(())
+    assert qn.angle_between([0, 0, 0, 1], [1, 0, 0, 0], degrees=True, out=out) is out
+    assert float(out) == 180.0
