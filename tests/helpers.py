@@ -16,7 +16,8 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from hypothesis import example, settings
+import pytest
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
@@ -394,3 +395,10 @@ K32 = 8
 
 def flat_tol(dtype: type) -> float:
     return TOL64 if dtype == np.float64 else K32 * EPS32
+
+
+def quat_property(f: Callable) -> Callable:
+    """A property of one quaternion q, in float64 and float32: hypothesis' quaternions
+    and every named edge case of EDGE_QUATS."""
+    f = with_edges("q", EDGE_QUATS)(FAST(f))
+    return pytest.mark.parametrize("dtype", DTYPES)(given(q=quats)(f))

@@ -33,6 +33,7 @@ from helpers import (
     f64,
     flat_tol,
     omegas,
+    quat_property,
     quats,
     reference_dcm,
     reference_dcm_to_quat,
@@ -84,10 +85,7 @@ LOCK_COS = 1e-6  # closer than this to +-90 deg only the matrix is compared
 # --- quaternion <-> DCM ----------------------------------------------------
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_dcm_quat_round_trip(dtype: type, q: np.ndarray, quat_sign_err: Callable) -> None:
     q = cast(q, dtype)
     C = qn.quat_to_dcm(q)
@@ -97,10 +95,7 @@ def test_dcm_quat_round_trip(dtype: type, q: np.ndarray, quat_sign_err: Callable
     assert back[3] >= 0
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_quat_to_dcm_is_rotation_and_an002(dtype: type, q: np.ndarray) -> None:
     C = qn.quat_to_dcm(cast(q, dtype))
     tol = K * eps(dtype)
@@ -144,10 +139,7 @@ def test_dcm_to_quat_orthonormalize_is_nearest_rotation(
     assert got[3] >= 0
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_orthonormalize_leaves_rotations_alone(
     dtype: type, q: np.ndarray, quat_sign_err: Callable
 ) -> None:
@@ -169,10 +161,7 @@ def assert_ypr_in_range(ypr: np.ndarray) -> None:
     assert -pi < roll <= pi, f"roll {roll!r} outside (-pi, pi]"
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_quat_to_ypr_range_and_matrix(dtype: type, q: np.ndarray) -> None:
     q = cast(q, dtype)
     ypr = qn.quat_to_ypr(q)
@@ -183,10 +172,7 @@ def test_quat_to_ypr_range_and_matrix(dtype: type, q: np.ndarray) -> None:
     assert np.max(np.abs(back - reference_dcm(q))) <= K * eps(dtype)
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_quat_to_ypr_matches_an002_formulas(
     dtype: type, q: np.ndarray, angle_err: Callable
 ) -> None:
@@ -298,10 +284,7 @@ def test_quat_to_ypr_exact_gimbal_lock(dtype: type, q: list[float], pitch: float
 # --- axis-angle ------------------------------------------------------------
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_quat_axis_angle_round_trip(dtype: type, q: np.ndarray, quat_sign_err: Callable) -> None:
     q = cast(q, dtype)
     axis, angle = qn.quat_to_axis_angle(q)

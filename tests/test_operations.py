@@ -30,6 +30,7 @@ from helpers import (
     eps,
     f64,
     norm,
+    quat_property,
     quats,
     reference_align,
     reference_angle,
@@ -106,10 +107,7 @@ def test_multiply_matches_scipy(random_quats: Callable, quat_sign_err: Callable)
     assert np.all(quat_sign_err(qn.multiply(p, q), expected) <= 1e-15)
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_multiply_identity_is_exact(dtype: type, q: np.ndarray) -> None:
     q = cast(q, dtype)
     one = IDENTITY.astype(dtype)
@@ -135,10 +133,7 @@ def test_multiply_order_named() -> None:
     )
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_conjugate_is_inverse(dtype: type, q: np.ndarray) -> None:
     q = cast(q, dtype)
     c = qn.conjugate(q)
@@ -334,10 +329,7 @@ def test_rotvec_matches_scipy(theta: float) -> None:
     np.testing.assert_allclose(qn.quat_to_rotvec(q), r, rtol=K * eps(np.float64), atol=0)
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@given(q=quats)
-@with_edges("q", EDGE_QUATS)
-@FAST
+@quat_property
 def test_quat_to_rotvec_any_quaternion(dtype: type, q: np.ndarray, quat_sign_err: Callable) -> None:
     """|quat_to_rotvec(q)| in [0, π], the same for q and -q, and it gives back ±q/|q|."""
     q = cast(q, dtype)
