@@ -13,6 +13,9 @@ CSAN := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitiz
 BUILD := build/c
 CORE_SRC := $(wildcard c/src/*.c)
 CORE_HDR := $(wildcard c/include/*.h c/src/*.h)
+# the VectorNav protocol (c/src/vn/), which needs nothing else of the core
+VN_SRC := $(wildcard c/src/vn/*.c)
+VN_DEPS := $(VN_SRC) $(wildcard c/include/quatnav_vn.h c/src/vn/*.h)
 
 # Real VectorNav captures (never copied into the repo); tests skip, saying so, without them.
 QUATNAV_VECTORNAV_DATA ?= $(abspath ../shared/data/vectornav)
@@ -52,9 +55,9 @@ $(BUILD)/test_attitude: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_S
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
 
-$(BUILD)/test_vn: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_vn: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c $(VN_SRC) c/src/attitude.c -lm -o $@
 
 # the same tests on AVX2 where the CPU has AVX-512 too (QN_NO_AVX512) and on the portable
 # loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the vector functions' accuracy
@@ -66,9 +69,9 @@ $(BUILD)/test_attitude_scalar: c/tests/test_attitude.c $(wildcard c/tests/*.h) $
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
 
-$(BUILD)/test_vn_portable: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_vn_portable: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_vn.c $(VN_SRC) c/src/attitude.c -lm -o $@
 
 $(BUILD)/test_simd: c/tests/test_simd.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
@@ -108,8 +111,8 @@ FUZZ_FLAGS = -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=al
 fuzz:
 	@if command -v $(CLANG) >/dev/null 2>&1; then \
 	    mkdir -p $(BUILD)/fuzz-corpus && \
-	    $(CLANG) $(FUZZ_FLAGS) c/fuzz/fuzz_vn.c c/src/vn_protocol.c -o $(BUILD)/fuzz_vn && \
-	    $(CLANG) $(FUZZ_FLAGS) -DQN_NO_SIMD c/fuzz/fuzz_vn.c c/src/vn_protocol.c \
+	    $(CLANG) $(FUZZ_FLAGS) c/fuzz/fuzz_vn.c $(VN_SRC) -o $(BUILD)/fuzz_vn && \
+	    $(CLANG) $(FUZZ_FLAGS) -DQN_NO_SIMD c/fuzz/fuzz_vn.c $(VN_SRC) \
 	        -o $(BUILD)/fuzz_vn_portable && \
 	    for f in fuzz_vn:$(FUZZ_SECONDS) fuzz_vn_portable:$$(( $(FUZZ_SECONDS) / 4 )); do \
 	        $(BUILD)/$${f%%:*} -max_total_time=$${f##*:} -max_len=4096 -timeout=10 \

@@ -14,7 +14,19 @@ threads_dep = dependency('threads')
 
 # The C core (c/), compiled into the extension; the binding adds no math.
 core_inc = include_directories('c/include')
-core_src = files('c/src/attitude.c', 'c/src/vn_protocol.c')
+core_src = files('c/src/attitude.c')
+vn_src = files(
+  'c/src/vn/ascii.c',
+  'c/src/vn/binary_layout.c',
+  'c/src/vn/binary_values.c',
+  'c/src/vn/binary_writer.c',
+  'c/src/vn/checksum.c',
+  'c/src/vn/line_scan.c',
+  'c/src/vn/messages.c',
+  'c/src/vn/number.c',
+  'c/src/vn/reasons.c',
+  'c/src/vn/stream.c',
+)
 # a * b + c stays two roundings, as in the C tests' strict C99 build: the same bits
 # from the vector kernels (their FMAs are written out) and on targets with FMA
 core_args = meson.get_compiler('c').get_supported_arguments('-ffp-contract=off')
@@ -25,6 +37,7 @@ py.extension_module(
   'python/quatnav/_ext/vn_binding.c',
   'python/quatnav/_ext/parallel.c',
   core_src,
+  vn_src,
   include_directories: core_inc,
   c_args: core_args,
   dependencies: [numpy_dep, m_dep, threads_dep],

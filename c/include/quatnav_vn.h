@@ -74,6 +74,16 @@ qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn
 int qn_vn_ascii_fields(qn_vn_ascii_type type);
 const char *qn_vn_ascii_header(qn_vn_ascii_type type);
 
+/* The table of ASCII messages the parser knows, *n of them. */
+typedef struct {
+    const char *header;    /* after "$VN": "YMR" */
+    qn_vn_ascii_type type;
+    int fields;            /* number of values */
+    int reg;               /* the register whose read ($VNRRG) has the same content, or 0 */
+} qn_vn_message_info;
+
+const qn_vn_message_info *qn_vn_ascii_messages(size_t *n);
+
 /* ---- streaming --------------------------------------------------------------
  *
  * Bytes go in with qn_vn_push, in chunks of any size (one byte from a UART
@@ -97,6 +107,17 @@ typedef enum {
 /* reasons of a rejection, besides the qn_vn_status values */
 #define QN_VN_GARBAGE 100   /* bytes that start no record */
 #define QN_VN_TRUNCATED 101 /* a record cut by the next one or by the end of the stream */
+
+/* The table of rejection reasons, *n of them: each code (the qn_vn_status
+ * values but QN_VN_OK, then QN_VN_GARBAGE and QN_VN_TRUNCATED) with its name
+ * for people ("bad checksum"); qn_vn_reason_name gives a code's, or NULL. */
+typedef struct {
+    int code;
+    const char *name;
+} qn_vn_reason_info;
+
+const qn_vn_reason_info *qn_vn_reasons(size_t *n);
+const char *qn_vn_reason_name(int reason);
 
 typedef struct {
     qn_vn_event_kind kind;

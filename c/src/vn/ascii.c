@@ -1,0 +1,104 @@
+/*
+ * ascii.c — one ASCII message parsed: its checksum checked, its header (or
+ * register) looked up, its comma-separated values read, the optional
+ * trailers of register 30 accepted.
+ */
+#include "vn_private.h"
+
+#define INS_STATUS_FIELD 2 /* $VNINS prints its status word in hex */
+
+qn_vn_status qn_vn_parse_line(const char *text, size_t n, size_t star, unsigned x, unsigned flags,
+                               qn_vn_ascii *msg)
+{
+    const qn_vn_message_info *spec;
+    const char *p, *q, *const end = text + star;
+    size_t i;
+    unsigned long given, h, reg = 0;
+    int is_register, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
+    if (n < 7 || text[0] != '$' || text[1] != 'V' || text[2] != 'N' || star == n)
+        return QN_VN_MALFORMED;
+    /* the checksum: 2 hex digits (XOR), 4 (CRC-16) or XX (off) */
+    if (n - star - 1 == 2 && text[star + 1] == 'X' && text[star + 2] == 'X') {
+        if (!(flags & QN_VN_ALLOW_NO_CHECKSUM))
+            return QN_VN_NO_CHECKSUM;
+    } else if (!qn_vn_parse_hex(text + star + 1, n - star - 1, &given)) {
+        return QN_VN_MALFORMED;
+    } else if (n - star - 1 == 2) {
+        if (given != x)
+            return QN_VN_BAD_CHECKSUM;
+    } else if (n - star - 1 == 4) {
+        if (given != qn_vn_crc16((const unsigned char *)text + 1, star - 1))
+            return QN_VN_BAD_CHECKSUM;
+    } else {
+        return QN_VN_MALFORMED;
+    }
+    /* the header ends at the first comma */
+    for (i = 3; i < star && text[i] != ','; i++)
+        ;
+    if (i == star)
+        return QN_VN_MALFORMED;
+    is_register = i - 3 == 3 && text[3] == 'R' && text[4] == 'R' && text[5] == 'G';
+    spec = is_register ? 0 : qn_vn_find_header(text + 3, i - 3);
+    if (!is_register && spec == 0)
+        return QN_VN_UNKNOWN;
+    /* the fields, split on commas (their widths differ between firmware versions) */
+    p = text + i + 1;
+    if (is_register) {
+        double v;
+        q = qn_vn_field_end(p, end);
+        if (!qn_vn_parse_decimal(p, (size_t)(q - p), &v) || v < 0 || v > 255 || v != (int)v)
+            return QN_VN_MALFORMED;
+        reg = (unsigned long)v;
+        spec = qn_vn_find_register(reg);
+        if (spec == 0)
+            return QN_VN_UNKNOWN;
+        if (q == end)
+            return QN_VN_MALFORMED;
+        p = q + 1;
+    }
+    hex_field = spec->type == QN_VN_INS ? INS_STATUS_FIELD : -1;
+    for (k = 0;; p = q + 1) {
+        if (k == hex_field) {
+            q = qn_vn_field_end(p, end);
+            if (!qn_vn_parse_hex(p, (size_t)(q - p), &h))
+                return QN_VN_MALFORMED;
+            msg->v[k] = (double)h;
+        } else {
+            q = qn_vn_parse_number(p, end, &msg->v[k]);
+            if (q == 0 || (q != end && *q != ','))
+                return QN_VN_MALFORMED;
+        }
+        if (++k == spec->fields)
+            break;
+        if (q == end)
+            return QN_VN_MALFORMED; /* too few values */
+    }
+    /* optional trailers (register 30): ",S" + 4 hex digits of status, then ",T" +
+     * a decimal count; covered by the checksum, not reported */
+    while (q != end) {
+        double v;
+        size_t len;
+        p = q + 1;
+        len = (size_t)((q = qn_vn_field_end(p, end)) - p);
+        if (trailers == 0 && len == 5 && p[0] == 'S' && qn_vn_parse_hex(p + 1, 4, &h))
+            trailers = 1;
+        else if (trailers < 2 && len >= 2 && p[0] == 'T' && p[1] != '+' && p[1] != '-' &&
+                 qn_vn_parse_decimal(p + 1, len - 1, &v))
+            trailers = 2;
+        else
+            return QN_VN_MALFORMED;
+    }
+    msg->n = spec->fields;
+    msg->type = spec->type;
+    msg->reg = (int)reg;
+    return QN_VN_OK;
+}
+
+qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn_ascii *msg)
+{
+    size_t star;
+    unsigned x;
+    if (n == 0 || text[0] != '$' || qn_vn_scan_line((const unsigned char *)text, n, &star, &x) != n)
+        return QN_VN_MALFORMED;
+    return qn_vn_parse_line(text, n, star, x, flags, msg);
+}

@@ -1,0 +1,30 @@
+/*
+ * reasons.c — the table of the reasons a run of bytes is rejected, with the
+ * names people read in reports (quatnav.vn.REASONS is made from it).
+ */
+#include "vn_private.h"
+
+static const qn_vn_reason_info reasons[] = {
+    {QN_VN_BAD_CHECKSUM, "bad checksum"},
+    {QN_VN_NO_CHECKSUM, "checksum off (*XX) not allowed"},
+    {QN_VN_MALFORMED, "malformed"},
+    {QN_VN_UNKNOWN, "unknown message or register"},
+    {QN_VN_GARBAGE, "garbage"},
+    {QN_VN_TRUNCATED, "truncated"},
+};
+#define N_REASONS (sizeof reasons / sizeof reasons[0])
+
+const qn_vn_reason_info *qn_vn_reasons(size_t *n)
+{
+    *n = N_REASONS;
+    return reasons;
+}
+
+const char *qn_vn_reason_name(int reason)
+{
+    size_t k;
+    for (k = 0; k < N_REASONS; k++)
+        if (reasons[k].code == reason)
+            return reasons[k].name;
+    return 0;
+}
