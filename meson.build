@@ -33,9 +33,16 @@ core_args = meson.get_compiler('c').get_supported_arguments('-ffp-contract=off')
 
 py.extension_module(
   '_ext',
+  'python/quatnav/_ext/module.c',
   'python/quatnav/_ext/gufuncs.c',
-  'python/quatnav/_ext/vn_binding.c',
-  'python/quatnav/_ext/parallel.c',
+  'python/quatnav/_ext/threads.c',
+  'python/quatnav/_ext/vn_parallel.c',
+  'python/quatnav/_ext/vn_reader.c',
+  'python/quatnav/_ext/vn_records.c',
+  'python/quatnav/_ext/vn_rows.c',
+  'python/quatnav/_ext/vn_stream.c',
+  'python/quatnav/_ext/vn_tables.c',
+  'python/quatnav/_ext/vn_writer.c',
   core_src,
   vn_src,
   include_directories: core_inc,

@@ -1,8 +1,8 @@
 """Parsing throughput of quatnav.vn.read (``make bench``), against pandas.read_csv.
 
 The ASCII input is a simulated $VNYMR recording; pandas reads the same bytes as
-CSV (no checksums checked, no rejected-record accounting), which is the
-baseline the issue names. The binary input is the same motion as the
+CSV (no checksums checked, no rejected-record accounting), the baseline its
+printed targets are set against. The binary input is the same motion as the
 simulator's binary packets (common group: time, quaternion, rates, accel, mag).
 """
 

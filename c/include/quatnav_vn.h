@@ -1,11 +1,12 @@
 /*
- * quatnav_vn.h — the VectorNav serial protocol: checksums and the parsing of
- * ASCII messages, for reading a sensor's output into the attitude math.
+ * quatnav_vn.h — the VectorNav serial protocol, for reading a sensor's output
+ * into the attitude math: checksums, ASCII messages, the streaming framer,
+ * and binary packets framed by length and CRC with the values of their
+ * common and attitude fields, and written back.
  *
  * Pure C99 like the rest of the core: no allocation, no global state, no I/O,
- * no locale (numbers are parsed here, not by strtod): checksums, ASCII
- * messages, the streaming framer, and binary packets framed by length and
- * CRC with the values of their common and attitude fields.
+ * no locale (numbers are parsed here, not by strtod). The code is in
+ * c/src/vn/, one file per concern; it needs nothing else of the core.
  */
 #ifndef QUATNAV_VN_H
 #define QUATNAV_VN_H

@@ -1,9 +1,10 @@
 /*
- * test_vn.c — tests of the VectorNav protocol code (c/src/vn_protocol.c):
- * checksums against known values, ASCII messages from the manual and, when a
- * path is given as argv[1], every line of the real VN-100 captures in
- * vn100-rugged-ymr/ (the cut first and last lines of 0513test.txt rejected),
- * whose yaw, pitch and roll go to a quaternion and back to the printed values.
+ * test_vn.c — tests of the VectorNav protocol code (c/src/vn/): checksums
+ * against known values, ASCII messages from the manual, the protocol's
+ * tables, binary packets, corrupted streams and, when a path is given as
+ * argv[1], every line of the real VN-100 captures in vn100-rugged-ymr/ (the
+ * cut first and last lines of 0513test.txt rejected), whose yaw, pitch and
+ * roll go to a quaternion and back to the printed values.
  */
 #include "quatnav.h"
 #include "quatnav_vn.h"
@@ -166,6 +167,40 @@ static tally stream_through(const unsigned char *data, size_t n, size_t chunk)
     }
     CHECK(t.covered == n, "every byte is in an event");
     return t;
+}
+
+/* The tables of messages and reasons agree with the look-ups and the parser. */
+static void test_tables(void)
+{
+    const int codes[] = {QN_VN_BAD_CHECKSUM, QN_VN_NO_CHECKSUM, QN_VN_MALFORMED, QN_VN_UNKNOWN,
+                         QN_VN_GARBAGE, QN_VN_TRUNCATED};
+    size_t n, k, j;
+    const qn_vn_message_info *m = qn_vn_ascii_messages(&n);
+    const qn_vn_reason_info *r;
+    CHECK(n == 8, "eight ASCII messages");
+    for (k = 0; k < n; k++) {
+        char text[160];
+        qn_vn_ascii msg;
+        int len = sprintf(text, "$VN%s", m[k].header), i;
+        for (i = 0; i < m[k].fields; i++)
+            len += sprintf(text + len, ",%d", i);
+        sprintf(text + len, "*XX");
+        CHECK(qn_vn_ascii_fields(m[k].type) == m[k].fields &&
+                  strcmp(qn_vn_ascii_header(m[k].type), m[k].header) == 0,
+              "the message table is what the look-ups give");
+        CHECK(parse(text, QN_VN_ALLOW_NO_CHECKSUM, &msg) == QN_VN_OK && msg.type == m[k].type &&
+                  msg.n == m[k].fields,
+              "each message of the table parses with its number of values");
+    }
+    r = qn_vn_reasons(&n);
+    CHECK(n == sizeof codes / sizeof codes[0], "six reasons");
+    for (k = 0; k < n; k++) {
+        CHECK(r[k].code == codes[k] && qn_vn_reason_name(codes[k]) == r[k].name,
+              "each reason code has its name");
+        for (j = 0; j < k; j++)
+            CHECK(strcmp(r[j].name, r[k].name) != 0, "reason names differ");
+    }
+    CHECK(qn_vn_reason_name(QN_VN_OK) == NULL, "QN_VN_OK is no reason");
 }
 
 /* Every line of the real captures: complete ones accepted with 12 values, cut ones rejected. */
@@ -457,6 +492,7 @@ int main(int argc, char **argv)
 {
     test_checksums();
     test_ascii();
+    test_tables();
     test_binary();
     test_corruption();
     if (argc > 1) {

@@ -1,6 +1,6 @@
 """VectorNav sensor output: reading logs of ASCII messages, and writing them.
 
-The parsing is the C core's streaming parser (``c/src/vn_protocol.c``): every
+The parsing is the C core's streaming parser (``c/src/vn/``): every
 byte of the input ends up either in an accepted record or in a rejected run,
 which the report lists with its byte offset, line and reason. Values keep the
 sensor's units, listed per message in `FIELDS`.
@@ -66,8 +66,9 @@ FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
         ("vel_uncertainty", "m/s"),
     ),
 }
-# register reads ($VNRRG,<id>) that carry the same content as an async message
-_REGISTERS = {8: "YPR", 9: "QTN", 15: "QMR", 27: "YMR"}
+# register reads ($VNRRG,<id>) that carry the same content as an async message, from the
+# C core's table of messages (header, number of values, register)
+_REGISTERS = {register: header for header, _, register in _ext.ASCII_MESSAGES if register}
 
 # column names and units of the decoded binary fields (the C core's table names them)
 _XYZ = ("_x", "_y", "_z")
@@ -107,19 +108,17 @@ BINARY_FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
 }
 
 # the C core's table of decodable binary fields, (group, bit, count, name, is_integer),
-# and each name's index in it: asked for once, not per packet written
-_BINARY_TABLE = _ext.binary_fields()
+# and each name's index in it
+_BINARY_TABLE = _ext.BINARY_TABLE
 _BINARY_INDEX = {entry[3]: k for k, entry in enumerate(_BINARY_TABLE)}
 
-#: Why bytes were rejected (the codes of the C core).
-REASONS = {
-    1: "bad checksum",
-    2: "checksum off (*XX) not allowed",
-    3: "malformed",
-    4: "unknown message or register",
-    100: "garbage",
-    101: "truncated",
-}
+#: Why bytes were rejected: the C core's codes and names.
+REASONS: dict[int, str] = dict(_ext.REASONS)
+
+# the cells of the extension's rows (8 bytes each): a record's values, then _ext.ROW_TAIL
+# (offset, line); a rejected run's _ext.REJECTED_ROW (offset, length, line, reason code)
+_TAIL = [(name, np.int64) for name in _ext.ROW_TAIL]
+_REJECTED_ROW = [(name, np.int64) for name in _ext.REJECTED_ROW]
 
 
 @dataclass(frozen=True)
@@ -169,8 +168,7 @@ class Log:
 
 def _structured(name: str, rows: np.ndarray) -> np.ndarray:
     """The rows of one ASCII message kind (values, offset, line) as a structured array."""
-    dtype = [(f, np.float64) for f, _ in FIELDS[name]] + [("offset", np.int64), ("line", np.int64)]
-    return rows.view(dtype)
+    return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL)
 
 
 # bytes per read() of a file: memory stays bounded and progress can be reported
@@ -242,19 +240,18 @@ def read(
         if progress is not None:
             progress(size, total)
     parsed = reader.finish()
-    raw_rejected = parsed.pop("rejected").view(
-        [("offset", np.int64), ("length", np.int64), ("line", np.int64), ("reason", np.int64)]
-    )
+    raw_rejected = parsed.pop("rejected").view(_REJECTED_ROW)
     raw_binary = parsed.pop("binary")
     messages = {}
     for (header, register), rows in parsed.items():
         messages[header if register == 0 else f"RRG{register}"] = _structured(header, rows)
     rejected = np.empty(
         len(raw_rejected),
-        dtype=[("offset", np.int64), ("length", np.int64), ("line", np.int64), ("reason", "U30")],
+        dtype=[(f, "U30" if f == "reason" else t) for f, t in _REJECTED_ROW],
     )
-    for name in ("offset", "length", "line"):
-        rejected[name] = raw_rejected[name]
+    for name in raw_rejected.dtype.names:
+        if name != "reason":
+            rejected[name] = raw_rejected[name]
     rejected["reason"] = [REASONS.get(int(r), f"code {int(r)}") for r in raw_rejected["reason"]]
     for i, (fields, rows) in enumerate(raw_binary):
         messages["binary" if i == 0 else f"binary_{i + 1}"] = rows.view(_binary_dtype(fields))
@@ -271,7 +268,7 @@ def _binary_dtype(fields: list[int]) -> np.dtype:
             if any(column == c for c, _ in columns):  # yaw of both common and attitude
                 column = f"{name.split('.')[0]}_{column}"
             columns.append((column, np.int64 if is_integer else np.float64))
-    return np.dtype([*columns, ("offset", np.int64), ("line", np.int64)])
+    return np.dtype(columns + _TAIL)
 
 
 def format_binary(fields: Mapping[str, Any]) -> bytes:

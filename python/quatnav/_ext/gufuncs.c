@@ -1,5 +1,5 @@
 /*
- * quatnav._ext — numpy generalized ufuncs over the C core (c/src), no math here.
+ * gufuncs.c — numpy generalized ufuncs over the C core (c/src), no math here.
  *
  * Every loop has the same shape: walk the outer dimension, load each operand's
  * core elements through its core strides into the core's value type, call the
@@ -10,6 +10,7 @@
 #include <Python.h>
 
 #define NPY_NO_DEPRECATED_API NPY_1_22_API_VERSION
+#define NO_IMPORT_ARRAY
 #define PY_ARRAY_UNIQUE_SYMBOL quatnav_ARRAY_API
 #include <numpy/arrayobject.h>
 #include <numpy/ufuncobject.h>
@@ -22,9 +23,9 @@
 #include <unistd.h>
 #endif
 
-#include "parallel.h"
+#include "module.h"
 #include "quatnav.h"
-#include "vn_binding.h"
+#include "threads.h"
 
 typedef double qn_real;
 typedef float qn_realf;
@@ -621,61 +622,28 @@ static PyObject *qn_py_batch_isa(PyObject *self, PyObject *args)
 }
 
 static PyMethodDef methods[] = {
-    {"checksum8", qn_py_checksum8, METH_VARARGS, "8-bit XOR of the bytes (VectorNav *HH)."},
-    {"crc16", qn_py_crc16, METH_VARARGS, "CRC-16/XMODEM of the bytes (VectorNav *HHHH)."},
-    {"set_num_threads", qn_py_set_num_threads, METH_VARARGS,
-     "set_num_threads(n): threads for large gufunc loops (use quatnav.set_num_threads)."},
     {"batch_isa", qn_py_batch_isa, METH_NOARGS,
      "Which code the batch loops run: 'avx512', 'avx2+fma', 'neon' or 'scalar'."},
-    {"binary_fields", qn_py_binary_fields, METH_NOARGS,
-     "The decodable binary fields: (group, bit, count, name, is_integer)."},
-    {"binary_packet", qn_py_binary_packet, METH_VARARGS,
-     "binary_packet(fields, floats, integers): a VectorNav binary packet (see quatnav.vn.format_binary)."},
     {NULL, NULL, 0, NULL},
 };
 
-static struct PyModuleDef module = {
-    PyModuleDef_HEAD_INIT, "_ext",
-    "The quatnav C core for Python: gufuncs and the VectorNav parser; use quatnav instead.", -1,
-    methods, NULL, NULL, NULL, NULL,
-};
-
-PyMODINIT_FUNC PyInit__ext(void)
+int qn_py_add_gufuncs(PyObject *m)
 {
-    PyObject *m;
     size_t k;
-    import_array();
-    import_umath();
-    m = PyModule_Create(&module);
-    if (m == NULL)
-        return NULL;
-    {
-        PyObject *stream = qn_py_vnstream_type(), *reader = qn_py_vnreader_type();
-        if (stream == NULL || PyModule_AddObject(m, "VnStream", stream) < 0) {
-            Py_XDECREF(stream);
-            Py_XDECREF(reader);
-            Py_DECREF(m);
-            return NULL;
-        }
-        if (reader == NULL || PyModule_AddObject(m, "VnReader", reader) < 0) {
-            Py_XDECREF(reader);
-            Py_DECREF(m);
-            return NULL;
-        }
-    }
+    import_umath1(-1);
+    if (PyModule_AddFunctions(m, methods) < 0)
+        return -1;
     for (k = 0; k < sizeof specs / sizeof specs[0]; k++) {
         gufunc_spec *s = &specs[k];
         PyObject *f = make_gufunc(s, no_data, s->name);
         if (f == NULL || PyModule_AddObject(m, s->name, f) < 0) {
             Py_XDECREF(f);
-            Py_DECREF(m);
-            return NULL;
+            return -1;
         }
     }
     if (add_seq_gufuncs(m) < 0 ||
         PyModule_AddIntConstant(m, "STREAM_MIN", (long)QN_STREAM_MIN) < 0) { /* for the tests */
-        Py_DECREF(m);
-        return NULL;
+        return -1;
     }
-    return m;
+    return 0;
 }

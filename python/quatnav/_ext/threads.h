@@ -1,0 +1,33 @@
+/*
+ * threads.h — the extension's one thread layer (threads.c): the number of
+ * threads and every way work is handed to them. No other file starts, joins
+ * or locks anything.
+ */
+#ifndef QUATNAV_THREADS_H
+#define QUATNAV_THREADS_H
+#include <Python.h>
+#include <stddef.h>
+
+#define QN_THREADS_MAX 64
+
+/* the number of threads set by set_num_threads (quatnav.set_num_threads) */
+int qn_threads_default(void);
+
+/* fn(ctx, begin, end) over [0, n) in contiguous pieces, on up to the set number
+ * of threads (one below QN_PARALLEL_MIN elements a thread); returns when all are
+ * done. For work whose every element costs the same (the gufunc loops). */
+void qn_parallel_for(size_t n, void (*fn)(void *ctx, size_t begin, size_t end), void *ctx);
+
+/* Pieces 0..n-1 shared out on up to `threads` threads, for pieces of uneven
+ * cost: the calling thread runs front(ctx, k) for k = 0, 1, ... in order until
+ * front returns 0 or the pieces run out, while the others run back(ctx, k)
+ * for k = n-1, n-2, ... until the two ends meet, so that each piece runs once
+ * and a slower thread just takes fewer. Returns the number of pieces the
+ * calling thread took (those from it on went to back); when no thread can be
+ * had, that is all of them. */
+int qn_threads_share(int n, int threads, int (*front)(void *ctx, int k),
+                     void (*back)(void *ctx, int k), void *ctx);
+
+/* registers set_num_threads(n) in the module */
+int qn_py_add_threads(PyObject *m);
+#endif

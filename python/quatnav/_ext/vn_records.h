@@ -1,0 +1,81 @@
+/*
+ * vn_records.h — the records of a parse collected into rows by kind
+ * (vn_records.c): ASCII messages by header and register, binary packets by
+ * layout, rejected runs; the rows' cells, named once for quatnav.vn; and the
+ * loop that drives the core's stream parser over bytes.
+ */
+#ifndef QUATNAV_VN_RECORDS_H
+#define QUATNAV_VN_RECORDS_H
+#include <Python.h>
+
+#include "quatnav_vn.h"
+#include "vn_rows.h"
+
+/* The cells of a row. A record (ASCII or binary) has its values, then the
+ * tail: the event's offset and line. A rejected run has offset, length, line
+ * and reason. Their names (exported as _ext.ROW_TAIL and _ext.REJECTED_ROW)
+ * are the columns of quatnav.vn's arrays. */
+enum { TAIL_OFFSET, TAIL_LINE, TAIL_CELLS };
+enum { REJECTED_OFFSET, REJECTED_LENGTH, REJECTED_LINE, REJECTED_REASON, REJECTED_CELLS };
+extern const char *const qn_vn_tail_cells[TAIL_CELLS];
+extern const char *const qn_vn_rejected_cells[REJECTED_CELLS];
+
+/* Binary packets grouped by their header: one layout each, so every packet of
+ * a layout holds the same fields at the same offsets, located once. A row:
+ * each decodable field's values (integer fields as int64), then the tail. */
+#define N_LAYOUTS 16
+#define MAX_HEADER 16 /* sync, group byte and a field word for each of 7 groups */
+#define MAX_FIELDS 32
+typedef struct {
+    unsigned char header[MAX_HEADER];
+    size_t header_len;
+    int fields[MAX_FIELDS], nfields; /* indices into the core's table of decodable fields */
+    size_t at[MAX_FIELDS];           /* their offsets in the packet */
+    rows rows;
+} layout;
+
+/* one group of ASCII records: the async messages by type, register reads by
+ * register; a row: the values, then the tail */
+#define N_KINDS 16
+typedef struct {
+    qn_vn_ascii_type type;
+    int reg;
+    rows rows;
+} group;
+
+/* what a VnReader collects, event by event */
+typedef struct {
+    group groups[N_KINDS];
+    size_t ngroups;
+    layout layouts[N_LAYOUTS];
+    size_t nlayouts;
+    rows rejected;
+} collected;
+
+/* Pushes data[0..n) through the parser, and then the end of the stream if
+ * finish, handing every event to fn (which returns 0 to stop, on an error);
+ * returns 0 if fn stopped it. */
+typedef int (*event_fn)(const qn_vn_event *ev, void *ctx);
+int run_stream(qn_vn_stream *st, const unsigned char *data, size_t n, int finish, event_fn fn,
+               void *ctx);
+
+/* *st allocated if it is not yet and started afresh; -1 with MemoryError set
+ * when out of memory */
+int open_stream(qn_vn_stream **st, int allow_no_checksum);
+
+/* an event_fn: the event into the collected ctx; 0 when out of memory */
+int collect(const qn_vn_event *ev, void *ctx);
+
+/* c emptied for reuse, its row buffers kept (no new pages to fault in) */
+void empty_collected(collected *c);
+void free_collected(collected *c);
+
+/* Whether from can be appended to into as one parser would have collected
+ * both, and the appending, with from's lines shifted by delta. */
+int mergeable(collected *into, collected *from);
+int merge(collected *into, collected *from, long long delta);
+
+/* {(header, register): rows, "binary": [(field indices, rows)] one per layout,
+ * "rejected": rows}; the rows move into the arrays (needs the GIL) */
+PyObject *collected_dict(collected *c);
+#endif

@@ -1,0 +1,78 @@
+/*
+ * vn_tables.c — the tables quatnav.vn builds its own from, exported as
+ * module constants as they are in the core and the binding: the ASCII
+ * messages, the decodable binary fields, the rejection reasons, and the cells
+ * of the rows VnReader fills.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+
+#include "module.h"
+#include "vn_records.h"
+
+/* tuple(item(table, k) for k in range(n)), or NULL */
+static PyObject *table_tuple(const void *table, size_t n, PyObject *(*item)(const void *, size_t))
+{
+    PyObject *t = PyTuple_New((Py_ssize_t)n);
+    size_t k;
+    for (k = 0; t != NULL && k < n; k++) {
+        PyObject *it = item(table, k);
+        if (it == NULL)
+            Py_CLEAR(t);
+        else
+            PyTuple_SET_ITEM(t, (Py_ssize_t)k, it);
+    }
+    return t;
+}
+
+static PyObject *message_item(const void *table, size_t k)
+{
+    const qn_vn_message_info *m = (const qn_vn_message_info *)table + k;
+    return Py_BuildValue("(sii)", m->header, m->fields, m->reg);
+}
+
+static PyObject *field_item(const void *table, size_t k)
+{
+    const qn_vn_field_info *f = (const qn_vn_field_info *)table + k;
+    return Py_BuildValue("(iiisi)", f->group, f->bit, f->count, f->name,
+                         f->type != QN_VN_F32 && f->type != QN_VN_F64);
+}
+
+static PyObject *reason_item(const void *table, size_t k)
+{
+    const qn_vn_reason_info *r = (const qn_vn_reason_info *)table + k;
+    return Py_BuildValue("(is)", r->code, r->name);
+}
+
+static PyObject *name_item(const void *table, size_t k)
+{
+    return PyUnicode_FromString(((const char *const *)table)[k]);
+}
+
+/* The module constants, tuples of:
+ *   ASCII_MESSAGES  (header, number of values, register or 0)
+ *   BINARY_TABLE    (group, bit, count, name, is_integer) of each decodable field
+ *   REASONS         (code, name) of each rejection reason
+ *   ROW_TAIL        the names of the cells after a record's values
+ *   REJECTED_ROW    the names of the cells of a rejected run */
+int qn_py_add_vn_tables(PyObject *m)
+{
+    size_t nm, nf, nr;
+    const qn_vn_message_info *messages = qn_vn_ascii_messages(&nm);
+    const qn_vn_field_info *fields = qn_vn_binary_fields(&nf);
+    const qn_vn_reason_info *reasons = qn_vn_reasons(&nr);
+    PyObject *t[5];
+    const char *const names[5] = {"ASCII_MESSAGES", "BINARY_TABLE", "REASONS", "ROW_TAIL",
+                                  "REJECTED_ROW"};
+    int k, ok = 1;
+    t[0] = table_tuple(messages, nm, message_item);
+    t[1] = table_tuple(fields, nf, field_item);
+    t[2] = table_tuple(reasons, nr, reason_item);
+    t[3] = table_tuple(qn_vn_tail_cells, TAIL_CELLS, name_item);
+    t[4] = table_tuple(qn_vn_rejected_cells, REJECTED_CELLS, name_item);
+    for (k = 0; k < 5; k++) {
+        ok = ok && t[k] != NULL && PyModule_AddObjectRef(m, names[k], t[k]) == 0;
+        Py_XDECREF(t[k]);
+    }
+    return ok ? 0 : -1;
+}
