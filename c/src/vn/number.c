@@ -34,13 +34,12 @@ int qn_vn_parse_hex(const char *s, size_t n, unsigned long *out)
 }
 
 /*
- * s[0..n-1] as a decimal number [+-]digits[.digits][(e|E)[+-]digits], without
- * the C library (strtod depends on the locale). The digits, up to 19
- * significant ones, make an integer m scaled by powers of ten; when m < 2^53
- * and the scale is 10^-22..10^22 (VectorNav prints far fewer digits) that is
- * one correctly rounded operation on exact values (Clinger 1990, "How to read
- * floating point numbers accurately", the fast path), otherwise within a few
- * ulp. Returns 0 if s is not such a number.
+ * s[0..n-1] as a decimal number [+-]digits[.digits][(e|E)[+-]digits]. The
+ * digits, up to 19 significant ones, make an integer m scaled by powers of
+ * ten; when m < 2^53 and the scale is 10^-22..10^22 (VectorNav prints far
+ * fewer digits) that is one correctly rounded operation on exact values
+ * (Clinger 1990, "How to read floating point numbers accurately", the fast
+ * path), otherwise within a few ulp. Returns 0 if s is not such a number.
  */
 int qn_vn_parse_decimal(const char *s, size_t n, double *out)
 {
