@@ -11,8 +11,8 @@ BENCH_DEPS := "numpy-quaternion>=2022"
 CSTRICT := -std=c99 -Wall -Wextra -Werror -pedantic
 CSAN := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 BUILD := build/c
-CORE_SRC := $(wildcard c/src/*.c)
-CORE_HDR := $(wildcard c/include/*.h c/src/*.h)
+CORE_SRC := $(wildcard c/src/*.c c/src/*/*.c)
+CORE_HDR := $(wildcard c/include/*.h c/src/*.h c/src/*/*.h)
 
 # Real VectorNav captures (never copied into the repo); tests skip, saying so, without them.
 QUATNAV_VECTORNAV_DATA ?= $(abspath ../shared/data/vectornav)
@@ -48,31 +48,31 @@ demo: venv
 test: test-c fuzz test-py
 
 # The C core alone, strict C99, under AddressSanitizer and UndefinedBehaviorSanitizer.
-$(BUILD)/test_attitude: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_attitude: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
 
 $(BUILD)/test_vn: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude/attitude.c -lm -o $@
 
 # the same tests on AVX2 where the CPU has AVX-512 too (QN_NO_AVX512) and on the portable
 # loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the vector functions' accuracy
-$(BUILD)/test_attitude_avx2: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_attitude_avx2: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
 
-$(BUILD)/test_attitude_scalar: c/tests/test_attitude.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_attitude_scalar: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
 
 $(BUILD)/test_vn_portable: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude/attitude.c -lm -o $@
 
-$(BUILD)/test_simd: c/tests/test_simd.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_simd.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/simd/test_elementary.c -lm -o $@
 
 # NEON (AArch64) through qemu-user, where the cross compiler and qemu are installed
 # (Debian packages gcc-aarch64-linux-gnu and qemu-user-static); skipped, saying so, otherwise.
@@ -81,19 +81,19 @@ QEMU_AARCH64 ?= qemu-aarch64-static
 test-neon:
 	@if command -v $(AARCH64_CC) >/dev/null 2>&1 && command -v $(QEMU_AARCH64) >/dev/null 2>&1; then \
 	    mkdir -p $(BUILD) && \
-	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/test_attitude.c c/src/attitude.c -lm \
+	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm \
 	        -o $(BUILD)/test_attitude_neon && \
-	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/test_simd.c -lm -o $(BUILD)/test_simd_neon && \
+	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/simd/test_elementary.c -lm -o $(BUILD)/test_elementary_neon && \
 	    $(QEMU_AARCH64) $(BUILD)/test_attitude_neon tests/reference/data | tail -1 && \
-	    $(QEMU_AARCH64) $(BUILD)/test_simd_neon tests/reference/data; \
+	    $(QEMU_AARCH64) $(BUILD)/test_elementary_neon tests/reference/data; \
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
 test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitude_scalar \
-        $(BUILD)/test_simd $(BUILD)/test_vn $(BUILD)/test_vn_portable test-neon
+        $(BUILD)/test_elementary $(BUILD)/test_vn $(BUILD)/test_vn_portable test-neon
 	$(BUILD)/test_attitude tests/reference/data
 	$(BUILD)/test_attitude_avx2 tests/reference/data | tail -1
 	$(BUILD)/test_attitude_scalar tests/reference/data | tail -1
-	$(BUILD)/test_simd tests/reference/data
+	$(BUILD)/test_elementary tests/reference/data
 	@if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then $(BUILD)/test_vn "$(QUATNAV_VECTORNAV_DATA)" && \
 	$(BUILD)/test_vn_portable "$(QUATNAV_VECTORNAV_DATA)" | tail -1; \
 	else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-100 capture tests skipped"; \

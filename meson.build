@@ -14,7 +14,7 @@ threads_dep = dependency('threads')
 
 # The C core (c/), compiled into the extension; the binding adds no math.
 core_inc = include_directories('c/include')
-core_src = files('c/src/attitude.c', 'c/src/vn_protocol.c')
+core_src = files('c/src/attitude/attitude.c', 'c/src/vn_protocol.c')
 # a * b + c stays two roundings, as in the C tests' strict C99 build: the same bits
 # from the vector kernels (their FMAs are written out) and on targets with FMA
 core_args = meson.get_compiler('c').get_supported_arguments('-ffp-contract=off')

@@ -264,8 +264,9 @@ def floor_time(nbytes: int) -> float:
 
 
 def targets(n: int = 10**6, repeat: int = 9) -> None:
-    """The ratios the issue sets targets for, at n, each pair timed in turn (best of
-    each), so that a load that comes and goes hits both sides alike."""
+    """The ratios quatnav promises against scipy and the memory floor, at n, each pair
+    timed in turn (best of each), so that a load that comes and goes hits both sides
+    alike."""
     print(f"\ntargets at N = {n:,} (timed in turn, best of {repeat}):")
     c64 = {name: (ours, ours_out, alts) for name, ours, ours_out, alts in cases(n, np.float64)}
     c32 = {name: (ours, ours_out) for name, ours, ours_out, _ in cases(n, np.float32)}

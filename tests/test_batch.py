@@ -114,33 +114,6 @@ def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) ->
             assert_bitwise(part, whole[start : start + n])
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("name", ["quat_to_dcm", "multiply"])
-def test_streaming_stores_give_the_same_bits(
-    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
-) -> None:
-    """Outputs from _ext.STREAM_MIN bytes a thread on (the core's non-temporal stores, into
-    memory already written) at every offset in a 64-byte line, on one and two threads,
-    against calls in pieces below the threshold; and a new output (ordinary stores)."""
-    func, kinds = BATCH[name]
-    item = np.dtype(dtype).itemsize
-    shape = (9,) if name == "quat_to_dcm" else (4,)
-    n = 2 * -(-_ext.STREAM_MIN // (shape[0] * item)) + 3  # two threads' pieces stream
-    args = [inputs(k, n, dtype, rng) for k in kinds]
-    piece = _ext.STREAM_MIN // (4 * shape[0] * item)
-    expected = np.concatenate(
-        [func(*(a[i : i + piece] for a in args)) for i in range(0, n, piece)]
-    ).reshape(n, -1)
-    raw = np.ones(n * shape[0] + 64 // item)  # written: in memory
-    for count in (1, 2):
-        threads(count)
-        for offset in range(0, 64 // item):
-            out = raw.view(dtype)[offset : offset + n * shape[0]].reshape(n, -1)
-            func(*args, out=out.reshape(n, 3, 3) if name == "quat_to_dcm" else out)
-            assert_bitwise(out, expected)
-    assert_bitwise(func(*args).reshape(n, -1), expected)
-
-
 def test_batch_isa_and_threads_from_the_environment() -> None:
     assert _ext.batch_isa() in {"avx512", "avx2+fma", "neon", "scalar"}
     code = "import quatnav as qn; print(qn.get_num_threads(), qn.quat_to_ypr([0, 0, 0, 1]))"

@@ -283,23 +283,12 @@ qn_quatf qn_align_resultf(const qn_align_accf *acc);
  *
  * On x86-64 with GCC or Clang they run AVX-512 or AVX2+FMA vector code when the
  * CPU has it (checked at each call), on AArch64 NEON, elsewhere the single-value
- * functions in a loop. The vector code computes the same formulas with its own
- * vector atan2, sin and cos (minimax polynomials; see c/src/simd_impl.h for
- * their accuracy), so its results may differ from the single-value functions
- * in the last bits, within the accuracy stated in README.md. Elements whose
- * squared norm would need the power-of-two rescaling, invalid ones, exact
- * gimbal locks and zero vectors are computed by the single-value functions.
- *
- * qn_quat_to_dcm_n and qn_multiply_n write an output of QN_STREAM_MIN bytes or
- * more with non-temporal stores on x86-64: 1.2-1.6x faster into memory that is
- * not in the cache (no read of each line before it is written); the other
- * functions measured no faster so, and NEON has no such store among its
- * intrinsics. The values are the same. Into freshly mapped memory, whose pages
- * the kernel zeroes in the cache on the first write, ordinary stores are faster:
- * call in pieces below QN_STREAM_MIN there. */
-#ifndef QN_STREAM_MIN
-#define QN_STREAM_MIN ((size_t)16 << 20) /* bytes: above what a large cache would still hold */
-#endif
+ * functions in a loop. Each element has the bits of the single-value function
+ * for its input: the vector code computes the same formulas, operation for
+ * operation, with the same atan2, sin and cos (c/src/simd/elementary.h, one
+ * text for one lane and for a vector), and elements whose squared norm would
+ * need the power-of-two rescaling, invalid ones, exact gimbal locks and zero
+ * vectors are computed by the single-value functions. */
 void qn_quat_to_ypr_n(const qn_quat *q, qn_ypr *ypr, size_t n);
 void qn_quat_to_ypr_nf(const qn_quatf *q, qn_yprf *ypr, size_t n);
 void qn_ypr_to_quat_n(const qn_ypr *ypr, qn_quat *q, size_t n);
@@ -344,8 +333,9 @@ qn_quatf qn_propagate_rk4f(qn_quatf q, qn_vec3f omega_body, float dt);
 /* A recorded body-rate series omega_body[0..n-1] at times t[0..n-1] (seconds,
  * increasing; double also in the float version, for long recordings) into the
  * attitude at every sample time: q_out[0] = q0/|q0|, then one RK4 step per
- * interval, the mid-step rate from the cubic through the four samples around
- * the interval (one-sided at the ends; fewer samples: lower degree). A
+ * interval, the mid-step rate from the polynomial of degree 5 through the six
+ * samples around the interval (one-sided at the ends; fewer samples: lower
+ * degree). A
  * non-increasing time makes the rest of q_out NaN. */
 void qn_integrate_rk4(qn_quat q0, const qn_vec3 *omega_body, const double *t, size_t n,
                       qn_quat *q_out);
@@ -360,7 +350,7 @@ void qn_integrate_rk4f(qn_quatf q0, const qn_vec3f *omega_body, const double *t,
  * rotation of the rate's axis within an interval is added from the neighbouring
  * increments, phi_k = dtheta[k] + (7/60) dtheta[k-1] x dtheta[k]
  * - (1/60) dtheta[k-2] x dtheta[k] (exact for a linearly changing rate, and for
- * pure coning to fifth order; see kinematics_impl.h). */
+ * pure coning to fifth order; see c/src/attitude/kinematics.h). */
 void qn_apply_delta_theta(qn_quat q0, const qn_vec3 *dtheta, size_t n, int coning,
                           qn_quat *q_out);
 void qn_apply_delta_thetaf(qn_quatf q0, const qn_vec3f *dtheta, size_t n, int coning,

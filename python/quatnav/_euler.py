@@ -29,13 +29,6 @@ __all__ = [
 Array = NDArray[np.floating]
 
 
-# "ZYX" is yaw, pitch, roll: it runs the gufuncs of quat_to_ypr and ypr_to_quat, whose
-# batch kernels may differ from the single-value functions of the other sequences in the
-# last bit, so that quat_to_euler(q, "ZYX") == quat_to_ypr(q) holds bit for bit here too.
-_QUAT_TO_EULER = {**_ext.quat_to_euler, "ZYX": _ext.quat_to_ypr}
-_EULER_TO_QUAT = {**_ext.euler_to_quat, "ZYX": _ext.ypr_to_quat}
-
-
 def _for_seq(gufuncs: dict[str, Callable[..., Array]], seq: str) -> Callable[..., Array]:
     """The core's gufunc for one sequence (the binding makes one per sequence)."""
     try:
@@ -85,11 +78,10 @@ def quat_to_euler(q: ArrayLike, seq: str, degrees: bool = False, out: Array | No
     Defined by ``euler_to_quat(angles, seq) == ±q/|q|``; equal to scipy's
     ``Rotation.from_quat(q).as_euler(seq)`` (scipy's active rotation from body to
     reference is the same attitude). ``quat_to_euler(q, "ZYX")`` is yaw, pitch and
-    roll, bit for bit `quat_to_ypr` (the same gufunc). An extrinsic sequence is the
+    roll, bit for bit `quat_to_ypr` (the same C code). An extrinsic sequence is the
     reversed intrinsic one with the angles reversed:
     ``quat_to_euler(q, "zyx") == quat_to_euler(q, "XYZ")[..., ::-1]``, exactly except
-    at gimbal lock (and within 4 ulp for ``"xyz"`` against ``"ZYX"``, whose batch
-    kernels may differ from the single-value code in the last bits).
+    at gimbal lock.
 
     The method is that of Bernardes and Viollet (2022), one code path for every
     sequence and no ``asin``: the angles come from ``atan2`` of terms that are
@@ -121,7 +113,7 @@ def quat_to_euler(q: ArrayLike, seq: str, degrees: bool = False, out: Array | No
     >>> qn.quat_to_euler(qn.euler_to_quat([0.3, 0.0, 0.2], "ZXZ"), "ZXZ").round(12)
     array([0.5, 0. , 0. ])
     """
-    return _from_radians(_for_seq(_QUAT_TO_EULER, seq)(q, out=out), degrees)
+    return _from_radians(_for_seq(_ext.quat_to_euler, seq)(q, out=out), degrees)
 
 
 def euler_to_quat(
@@ -171,7 +163,7 @@ def euler_to_quat(
     >>> qn.euler_to_quat([0, 0, 90], "xyz", degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _for_seq(_EULER_TO_QUAT, seq)(_to_radians(angles, degrees), out=out)
+    return _for_seq(_ext.euler_to_quat, seq)(_to_radians(angles, degrees), out=out)
 
 
 def gimbal_locked(

@@ -15,12 +15,7 @@
 #include <numpy/ufuncobject.h>
 
 #include <fenv.h>
-#include <stdint.h>
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
 
 #include "parallel.h"
 #include "quatnav.h"
@@ -191,30 +186,6 @@ typedef struct {
     const npy_intp *steps;
 } batch_ctx;
 
-/* The elements of a core call with a packed output of n elements of `size` bytes at
- * out: all of them, unless the output is large enough for the core's streaming stores
- * (quatnav.h) and not in memory yet, as numpy's new outputs are (mapped, untouched):
- * the kernel zeroes each page on its first write, into the cache, where ordinary stores
- * then land (quat_to_dcm at 10^6: 0.6-0.8x with streaming stores), so calls below
- * QN_STREAM_MIN. Asked of the page in the middle (malloc writes its header before the
- * first) by mincore, where there is one. */
-static npy_intp batch_run(const char *out, npy_intp n, size_t size)
-{
-#if defined(__linux__)
-    const uintptr_t page = (uintptr_t)sysconf(_SC_PAGESIZE);
-    unsigned char in_memory = 1;
-    if ((size_t)n * size < QN_STREAM_MIN)
-        return n;
-    if (mincore((void *)(((uintptr_t)out + (size_t)n * size / 2) & ~(page - 1)), 1, &in_memory) ==
-            0 &&
-        !(in_memory & 1))
-        return (npy_intp)((QN_STREAM_MIN - 1) / size);
-#else
-    (void)out, (void)size;
-#endif
-    return n;
-}
-
 /* input K of kind X from element j of the piece on: p##K, its own memory or buffer B */
 #define BATCH_AT(K) (c->args[K] + ((npy_intp)begin + j) * st[K]) /* steps may be negative */
 #define BATCH_IN(X, S, T, K, B)                                                                \
@@ -251,10 +222,7 @@ static npy_intp batch_run(const char *out, npy_intp n, size_t size)
         const npy_intp *st = c->steps, *core0 = st + 2, *core1 = core0 + NCORE_##IN;           \
         const int packed[2] = {IS_PACKED(IN, T, st[0], core0), IS_PACKED(OUT, T, st[1], core1)}; \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1]                                            \
-                                 ? batch_run(c->args[1] + (npy_intp)begin * st[1], n,          \
-                                             sizeof(qn_##OUT##S))                              \
-                                 : BATCH_BUF;                                                  \
+        const npy_intp run = packed[0] && packed[1] ? n : BATCH_BUF;                           \
         qn_##IN##S b0[BATCH_BUF];                                                              \
         qn_##OUT##S b1[BATCH_BUF];                                                             \
         npy_intp j, k, m;                                                                      \
@@ -281,10 +249,7 @@ static npy_intp batch_run(const char *out, npy_intp n, size_t size)
         const int packed[3] = {IS_PACKED(IN0, T, st[0], core0), IS_PACKED(IN1, T, st[1], core1), \
                                IS_PACKED(OUT, T, st[2], core2)};                               \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1] && packed[2]                               \
-                                 ? batch_run(c->args[2] + (npy_intp)begin * st[2], n,          \
-                                             sizeof(qn_##OUT##S))                              \
-                                 : BATCH_BUF;                                                  \
+        const npy_intp run = packed[0] && packed[1] && packed[2] ? n : BATCH_BUF;              \
         qn_##IN0##S b0[BATCH_BUF];                                                             \
         qn_##IN1##S b1[BATCH_BUF];                                                             \
         qn_##OUT##S b2[BATCH_BUF];                                                             \
@@ -672,8 +637,7 @@ PyMODINIT_FUNC PyInit__ext(void)
             return NULL;
         }
     }
-    if (add_seq_gufuncs(m) < 0 ||
-        PyModule_AddIntConstant(m, "STREAM_MIN", (long)QN_STREAM_MIN) < 0) { /* for the tests */
+    if (add_seq_gufuncs(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -1,19 +1,20 @@
 /*
- * test_simd.c — the vector atan2, sin and cos of c/src/simd_impl.h, in ulp:
- * against mpmath (tests/reference/data/atan2.txt and sincos.txt, path as
- * argv[1]) and against the C library's long double functions over random
- * inputs of their whole ranges; C99's special values. The core is included
- * whole (not linked), to reach its static vector functions. Built with
- * -std=c99 -pedantic under ASan and UBSan by `make test-c`; without vector
- * code for this machine (or the build) it says so and tests nothing.
+ * test_elementary.c — atan2, sin and cos of c/src/simd/elementary.h, in ulp,
+ * for the one-lane backend (the single-value functions') and every vector
+ * backend of the build that this CPU runs: against mpmath
+ * (tests/reference/data/atan2.txt and sincos.txt, path as argv[1]) and
+ * against the C library's long double functions over random inputs of their
+ * whole ranges; C99's special values. The core is included whole (not
+ * linked), to reach its static functions. Built with -std=c99 -pedantic under
+ * ASan and UBSan by `make test-c`.
  */
-#include "../src/attitude.c"
+#include "../../src/attitude/attitude.c"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "../check.h"
 
 /* The stated accuracy (ARCHITECTURE.md), in ulp of the exact result. */
 #define ATAN2_ULP 1.0
@@ -21,7 +22,8 @@
 #define SINCOS_ULP 1.0
 #define SINCOSF_ULP 1.0
 
-/* The vector functions of each instruction set in the build, QN_W lanes a call. */
+/* The functions of each backend in the build, QN_W lanes a call, and whether the CPU
+ * runs them. */
 typedef struct {
     const char *name;
     int lanes, lanesf;
@@ -29,10 +31,29 @@ typedef struct {
     void (*atan2f)(const float *y, const float *x, float *r);
     void (*sincos)(const double *x, double *s, double *c);
     void (*sincosf)(const float *x, float *s, float *c);
+    int (*runs)(void);
 } isa;
 
+static int always(void) { return 1; }
+
+/* the one-lane backend (the single-value functions'), as FN##_1 or FN##_1fma */
+#define ONE_LANE_FUNCTIONS(S)                                                                  \
+    static void one_atan2##S(const double *y, const double *x, double *r)                      \
+    {                                                                                          \
+        *r = atan2##S(*y, *x);                                                                 \
+    }                                                                                          \
+    static void one_atan2f##S(const float *y, const float *x, float *r)                        \
+    {                                                                                          \
+        *r = atan2##S##f(*y, *x);                                                              \
+    }                                                                                          \
+    static void one_sincos##S(const double *x, double *s, double *c) { sincos##S(*x, s, c); }  \
+    static void one_sincosf##S(const float *x, float *s, float *c) { sincos##S##f(*x, s, c); }
+#define ONE_LANE(NAME, S, RUNS)                                                                \
+    {NAME, 1, 1, one_atan2##S, one_atan2f##S, one_sincos##S, one_sincosf##S, RUNS}
+ONE_LANE_FUNCTIONS(_1)
+
 #if defined(QN_SIMD_AVX2)
-#define VECTOR_CODE
+ONE_LANE_FUNCTIONS(_1fma)
 #define LANE_FUNCTIONS(ISA, TARGET, VD, VF)                                             \
     __attribute__((target(TARGET))) static void lanes_atan2_##ISA(const double *y, const double *x,    \
                                                             double *r)                         \
@@ -61,18 +82,19 @@ typedef struct {
         VD##_storeu_ps(c, vc);                                                                 \
     }
 LANE_FUNCTIONS(avx2, "avx2,fma", _mm256, __m256)
-#define ISA(NAME, ISA, W, WF)                                                                  \
-    {NAME, W, WF, lanes_atan2_##ISA, lanes_atan2f_##ISA, lanes_sincos_##ISA, lanes_sincosf_##ISA}
+#define ISA(NAME, ISA, W, WF, RUNS)                                                            \
+    {NAME, W, WF, lanes_atan2_##ISA, lanes_atan2f_##ISA, lanes_sincos_##ISA, lanes_sincosf_##ISA, \
+     RUNS}
+#define X86_LIST                                                                               \
+    ONE_LANE("one lane", _1, always), ONE_LANE("one lane, fma", _1fma, qn_have_fma),           \
+        ISA("avx2+fma", avx2, 4, 8, qn_have_avx2)
 #if defined(QN_SIMD_AVX512)
 LANE_FUNCTIONS(avx512, "avx512f,avx512dq,avx2,fma", _mm512, __m512)
-#define ISA_LIST {ISA("avx2+fma", avx2, 4, 8), ISA("avx512", avx512, 8, 16)}
-static int have(const isa *v) { return v->lanes == 8 ? qn_have_avx512() : qn_have_avx2(); }
+#define ISA_LIST {X86_LIST, ISA("avx512", avx512, 8, 16, qn_have_avx512)}
 #else
-#define ISA_LIST {ISA("avx2+fma", avx2, 4, 8)}
-static int have(const isa *v) { return (void)v, qn_have_avx2(); }
+#define ISA_LIST {X86_LIST}
 #endif
 #elif defined(QN_SIMD_NEON)
-#define VECTOR_CODE
 static void atan2_lanes(const double *y, const double *x, double *r)
 {
     vst1q_f64(r, atan2_neon(vld1q_f64(y), vld1q_f64(x)));
@@ -95,11 +117,12 @@ static void sincos_lanesf(const float *x, float *s, float *c)
     vst1q_f32(s, vs);
     vst1q_f32(c, vc);
 }
-#define ISA_LIST {{"neon", 2, 4, atan2_lanes, atan2_lanesf, sincos_lanes, sincos_lanesf}}
-static int have(const isa *v) { return (void)v, 1; }
+#define ISA_LIST                                                                               \
+    {ONE_LANE("one lane", _1, always),                                                         \
+     {"neon", 2, 4, atan2_lanes, atan2_lanesf, sincos_lanes, sincos_lanesf, always}}
+#else
+#define ISA_LIST {ONE_LANE("one lane", _1, always)}
 #endif
-
-#ifdef VECTOR_CODE
 
 /* ulp of the exact value v in a format of `mant` bits and least exponent `emin` */
 static double ulp_of(double v, int mant, int emin)
@@ -242,11 +265,11 @@ static void test_mpmath(const char *dir)
                 nf++;
             }
         }
-        printf("vector atan2 vs mpmath, %d rows: %.3f ulp (double, at %.17g, %.17g), %d rows: "
+        printf("atan2 vs mpmath, %d rows: %.3f ulp (double, at %.17g, %.17g), %d rows: "
                "%.3f ulp (float, at %.9g, %.9g)\n",
                t.n, wa.worst, wa.at[0], wa.at[1], nf, waf.worst, waf.at[0], waf.at[1]);
-        CHECK(wa.worst <= ATAN2_ULP, "vector atan2 (double) within its stated ulp of mpmath");
-        CHECK(waf.worst <= ATAN2F_ULP, "vector atan2 (float) within its stated ulp of mpmath");
+        CHECK(wa.worst <= ATAN2_ULP, "atan2 (double) within its stated ulp of mpmath");
+        CHECK(waf.worst <= ATAN2F_ULP, "atan2 (float) within its stated ulp of mpmath");
     }
     nf = 0;
     if (read_table(dir, "sincos", 5, &t)) {
@@ -266,12 +289,12 @@ static void test_mpmath(const char *dir)
                 nf++;
             }
         }
-        printf("vector sin, cos vs mpmath, %d rows: %.3f ulp (double, %s at %.17g), %d rows: "
+        printf("sin, cos vs mpmath, %d rows: %.3f ulp (double, %s at %.17g), %d rows: "
                "%.3f ulp (float, %s at %.9g)\n",
                t.n, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], nf, wsf.worst,
                wsf.at[1] ? "cos" : "sin", wsf.at[0]);
-        CHECK(ws.worst <= SINCOS_ULP, "vector sin, cos (double) within their ulp of mpmath");
-        CHECK(wsf.worst <= SINCOSF_ULP, "vector sin, cos (float) within their ulp of mpmath");
+        CHECK(ws.worst <= SINCOS_ULP, "sin, cos (double) within their ulp of mpmath");
+        CHECK(wsf.worst <= SINCOSF_ULP, "sin, cos (float) within their ulp of mpmath");
     }
 }
 
@@ -338,16 +361,16 @@ static void test_sweeps(void)
             note(&wsf, ulps_ld(cf[i], cosl(xf[i]), 1), xf[i], 1);
         }
     }
-    printf("vector atan2 vs long double, %d pairs: %.3f ulp (double, at %.17g, %.17g), "
+    printf("atan2 vs long double, %d pairs: %.3f ulp (double, at %.17g, %.17g), "
            "%.3f ulp (float, at %.9g, %.9g)\n",
            4 * SWEEP, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
-    printf("vector sin, cos vs long double, %d inputs: %.3f ulp (double, %s at %.17g), "
+    printf("sin, cos vs long double, %d inputs: %.3f ulp (double, %s at %.17g), "
            "%.3f ulp (float, %s at %.9g)\n",
            4 * SWEEP, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
            wsf.at[1] ? "cos" : "sin", wsf.at[0]);
-    CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "vector atan2 within its ulp, sweep");
+    CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "atan2 within its ulp, sweep");
     CHECK(ws.worst <= SINCOS_ULP && wsf.worst <= SINCOSF_ULP,
-          "vector sin, cos within their ulp, sweep");
+          "sin, cos within their ulp, sweep");
 }
 
 /* ---- C99's special values, bit for bit as the C library ------------------ */
@@ -380,7 +403,7 @@ static void test_special_values(void)
             okf &= same(rf[i], atan2f(yf[i], xf[i]));
         }
     }
-    CHECK(ok && okf, "vector atan2: zeros, infinities, NaN as C99 (bit for bit)");
+    CHECK(ok && okf, "atan2: zeros, infinities, NaN as C99 (bit for bit)");
     for (i = 0; i < NS; i++)
         tf[i] = (float)sp[i];
     eval_sincos(sp, s, c, NS);
@@ -390,7 +413,7 @@ static void test_special_values(void)
         if (sp[i] == 0 || isinf(sp[i]) || isnan(sp[i]))
             ok &= same(s[i], sin(sp[i])) && same(c[i], cos(sp[i])) && same(sf[i], sinf(tf[i])) &&
                   same(cf[i], cosf(tf[i]));
-    CHECK(ok, "vector sin, cos: +-0, infinities, NaN as C99 (bit for bit)");
+    CHECK(ok, "sin, cos: +-0, infinities, NaN as C99 (bit for bit)");
 }
 
 int main(int argc, char **argv)
@@ -399,12 +422,12 @@ int main(int argc, char **argv)
     size_t k;
     for (k = 0; k < sizeof isas / sizeof isas[0]; k++) {
         v = &isas[k];
-        if (!have(v)) {
-            printf("test_simd: this CPU lacks %s; its vector functions are not tested here\n",
+        if (!v->runs()) {
+            printf("test_elementary: this CPU lacks %s; its functions are not tested here\n",
                    v->name);
             continue;
         }
-        printf("vector code: %s\n", v->name);
+        printf("backend: %s\n", v->name);
         test_special_values();
         test_sweeps();
         if (argc > 1)
@@ -413,15 +436,3 @@ int main(int argc, char **argv)
     printf("%d passed, %d failed\n", checks - failures, failures);
     return failures != 0;
 }
-
-#else
-
-int main(void)
-{
-    printf("test_simd: no vector code in this build (QN_NO_SIMD, or neither x86-64 nor "
-           "AArch64); nothing to test\n");
-    printf("0 passed, 0 failed\n");
-    return 0;
-}
-
-#endif

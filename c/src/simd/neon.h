@@ -1,9 +1,9 @@
 /*
- * simd_neon.h — the vector operations of simd_impl.h for AArch64 NEON, for
- * the precision being instantiated: 2 doubles or 4 floats in a q register.
- * Included by batch_impl.h on AArch64, where NEON is always present. Not run
- * by the project's CI (an x86-64 machine): compiled and tested only where an
- * AArch64 toolchain builds the core. Not a public header.
+ * neon.h — the AArch64 NEON backend: the vector operations of elementary.h
+ * and kernels.h for the precision being instantiated, 2 doubles or 4 floats
+ * in a q register. Included by c/src/attitude/batch.h on AArch64, where NEON
+ * is always present. Tested under qemu-user by `make test-neon` where an
+ * AArch64 cross compiler is installed. Not a public header.
  */
 
 #define QN_V(name) QN_S(name##_neon)
@@ -122,7 +122,9 @@ QN_VFN void QN_V(store3)(QN_REAL *p, size_t s, VR a, VR b, VR c, VR d)
         p[i * s] = t[0][i], p[i * s + 1] = t[1][i], p[i * s + 2] = t[2][i];
 }
 
-#include "simd_impl.h"
+#include "elementary.h"
+#include "kernels.h"
+#include "end.h"
 
 #undef QN_NV
 #undef QN_NM

@@ -1,10 +1,10 @@
 /*
- * simd_avx512.h — the vector operations of simd_impl.h for AVX-512 (F and DQ,
- * x86-64, GCC or Clang), for the precision being instantiated: 8 doubles or
- * 16 floats in a __m512d / __m512, masks in mask registers. Included by
- * batch_impl.h after simd_avx2.h, whose structure loads and stores it uses on
- * each 256-bit half; called only when the CPU has AVX-512F and DQ. Not a
- * public header.
+ * avx512.h — the AVX-512 backend (F and DQ, x86-64, GCC or Clang): the vector
+ * operations of elementary.h and kernels.h for the precision being
+ * instantiated, 8 doubles or 16 floats in a __m512d / __m512, masks in mask
+ * registers. Included by c/src/attitude/batch.h after avx2.h, whose structure
+ * loads and stores of vectors and DCM rows it uses on each 256-bit half;
+ * called only when the CPU has AVX-512F and DQ. Not a public header.
  */
 
 #define QN_V(name) QN_S(name##_avx512)
@@ -50,7 +50,7 @@
 #define QN_VHW (QN_W / 2) /* elements in a half */
 
 #define V_SET(c) QN_VP(set1)(c)
-#include "simd_x86.h" /* the operations every x86 backend spells alike */
+#include "x86.h" /* the operations every x86 backend spells alike */
 #define V_ROUND(a) QN_VP(roundscale)(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
 #define V_FLOOR(a) QN_VP(roundscale)(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)
 #define V_ABS(a) QN_VP(abs)(a)
@@ -134,58 +134,9 @@ QN_VFN void QN_V(store3)(QN_REAL *p, size_t s, VR a, VR b, VR c, VR d)
     QN_VHALF(store3)(p + QN_VHW * s, s, QN_VHI(a), QN_VHI(b), QN_VHI(c), QN_VHI(d));
 }
 
-#if !QN_IS_FLOAT
-/* A block of 8 DCMs, 9 whole registers: the 8 x 8 transpose of the first 8 entries
- * (T_e: element e's m[0..7]; unpacks, then 128-bit blocks twice), then register j >= 1
- * of the output is T_(j-1)[9-j..7], m[8] of element j-1 and T_j[0..7-j]: one two-source
- * permute and the entry of m[8] under a mask (38 permutes, against 63 and 24 stores for
- * the rows by the AVX2 transposes on each half). */
-#define QN_V_STORE9
-#define QN_VIDX(a, b, c, d, e, f, g, h) _mm512_set_epi64(h, g, f, e, d, c, b, a)
-QN_VFN void QN_V(store9)(double *p, const VR m[9])
-{
-    VR u[8], h[8], t[8];
-    int k;
-    for (k = 0; k < 4; k++) {
-        u[2 * k] = _mm512_unpacklo_pd(m[2 * k], m[2 * k + 1]);     /* even elements */
-        u[2 * k + 1] = _mm512_unpackhi_pd(m[2 * k], m[2 * k + 1]); /* odd elements */
-    }
-    for (k = 0; k < 2; k++) { /* k: even, odd elements */
-        h[k] = _mm512_shuffle_f64x2(u[k], u[k + 2], 0x44);         /* elements k, k + 2 */
-        h[k + 2] = _mm512_shuffle_f64x2(u[k + 4], u[k + 6], 0x44);
-        h[k + 4] = _mm512_shuffle_f64x2(u[k], u[k + 2], 0xEE);     /* k + 4, k + 6 */
-        h[k + 6] = _mm512_shuffle_f64x2(u[k + 4], u[k + 6], 0xEE);
-        t[k] = _mm512_shuffle_f64x2(h[k], h[k + 2], 0x88);
-        t[k + 2] = _mm512_shuffle_f64x2(h[k], h[k + 2], 0xDD);
-        t[k + 4] = _mm512_shuffle_f64x2(h[k + 4], h[k + 6], 0x88);
-        t[k + 6] = _mm512_shuffle_f64x2(h[k + 4], h[k + 6], 0xDD);
-    }
-    V_STOREU(p, t[0]);
-    V_STOREU(p + 8, _mm512_permutex2var_pd(m[8], QN_VIDX(0, 8, 9, 10, 11, 12, 13, 14), t[1]));
-    V_STOREU(p + 16, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[1], QN_VIDX(7, 0, 8, 9, 10, 11, 12, 13), t[2]),
-                         1 << 1, _mm512_set1_epi64(1), m[8]));
-    V_STOREU(p + 24, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[2], QN_VIDX(6, 7, 0, 8, 9, 10, 11, 12), t[3]),
-                         1 << 2, _mm512_set1_epi64(2), m[8]));
-    V_STOREU(p + 32, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[3], QN_VIDX(5, 6, 7, 0, 8, 9, 10, 11), t[4]),
-                         1 << 3, _mm512_set1_epi64(3), m[8]));
-    V_STOREU(p + 40, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[4], QN_VIDX(4, 5, 6, 7, 0, 8, 9, 10), t[5]),
-                         1 << 4, _mm512_set1_epi64(4), m[8]));
-    V_STOREU(p + 48, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[5], QN_VIDX(3, 4, 5, 6, 7, 0, 8, 9), t[6]),
-                         1 << 5, _mm512_set1_epi64(5), m[8]));
-    V_STOREU(p + 56, _mm512_mask_permutexvar_pd(
-                         _mm512_permutex2var_pd(t[6], QN_VIDX(2, 3, 4, 5, 6, 7, 0, 8), t[7]),
-                         1 << 6, _mm512_set1_epi64(6), m[8]));
-    V_STOREU(p + 64, _mm512_permutex2var_pd(t[7], QN_VIDX(1, 2, 3, 4, 5, 6, 7, 15), m[8]));
-}
-#undef QN_VIDX
-#endif
-
-#include "simd_impl.h"
+#include "elementary.h"
+#include "kernels.h"
+#include "end.h"
 
 #undef QN_VTARGET
 #undef QN_VH

@@ -1,14 +1,14 @@
 /*
- * batch_impl.h — the batch functions of quatnav.h (qn_*_n), written once for
- * both precisions (included by attitude.c after the single-value functions).
- * Each runs the vector kernels of simd_impl.h when the build and the CPU have
- * them, and otherwise the single-value function over the array. Not a public
- * header.
+ * batch.h — the batch functions of quatnav.h (qn_*_n), written once for both
+ * precisions (included by attitude.c after the single-value functions). Each
+ * runs the kernels of the vector backend the build and the CPU have
+ * (c/src/simd/dispatch.h), and otherwise the single-value function over the
+ * array: the same bits either way. Not a public header.
  */
 
 #if defined(QN_SIMD_AVX512)
-#include "simd_avx2.h"
-#include "simd_avx512.h"
+#include "../simd/avx2.h"
+#include "../simd/avx512.h"
 #define QN_BATCH_RUN(name, args)                                                               \
     if (qn_have_avx512()) {                                                                    \
         QN_S(name##_avx512) args;                                                              \
@@ -19,14 +19,14 @@
         return;                                                                                \
     }
 #elif defined(QN_SIMD_AVX2)
-#include "simd_avx2.h"
+#include "../simd/avx2.h"
 #define QN_BATCH_RUN(name, args)                                                               \
     if (qn_have_avx2()) {                                                                      \
         QN_S(name##_avx2) args;                                                                \
         return;                                                                                \
     }
 #elif defined(QN_SIMD_NEON)
-#include "simd_neon.h"
+#include "../simd/neon.h"
 #define QN_BATCH_RUN(name, args)                                                               \
     {                                                                                          \
         QN_S(name##_neon) args;                                                                \

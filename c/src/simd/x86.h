@@ -1,14 +1,11 @@
 /*
- * simd_x86.h — the vector operations of simd_impl.h that AVX2 and AVX-512
- * spell alike, by the backend's intrinsic prefix QN_VP and its width QN_W:
- * included by simd_avx2.h and simd_avx512.h after they define those (and
- * undefined with theirs at the end of simd_impl.h). Not a public header.
+ * x86.h — the vector operations that AVX2 and AVX-512 spell alike, by the
+ * backend's intrinsic prefix QN_VP and its width QN_W: included by avx2.h and
+ * avx512.h after they define those (and undefined with theirs by end.h). Not a
+ * public header.
  */
 #define V_LOADU(p) QN_VP(loadu)(p)
 #define V_STOREU(p, v) QN_VP(storeu)(p, v)
-#define V_LOAD(p) QN_VP(load)(p) /* p aligned to the vector */
-#define V_STREAM(p, v) QN_VP(stream)(p, v) /* non-temporal; p aligned to the vector */
-#define V_STREAM_FENCE() _mm_sfence()
 #define V_ADD(a, b) QN_VP(add)(a, b)
 #define V_SUB(a, b) QN_VP(sub)(a, b)
 #define V_MUL(a, b) QN_VP(mul)(a, b)

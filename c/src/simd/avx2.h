@@ -1,7 +1,8 @@
 /*
- * simd_avx2.h — the vector operations of simd_impl.h for AVX2+FMA (x86-64,
- * GCC or Clang), for the precision being instantiated: 4 doubles or 8 floats
- * in a __m256d / __m256. Included by batch_impl.h, which calls these kernels
+ * avx2.h — the AVX2+FMA backend (x86-64, GCC or Clang): the vector operations
+ * of elementary.h and kernels.h for the precision being instantiated, 4
+ * doubles or 8 floats in a __m256d / __m256, and the structure loads and
+ * stores. Included by c/src/attitude/batch.h, which calls these kernels
  * only when the CPU has AVX2 and FMA; each function carries the target
  * attribute, so the rest of the core stays baseline x86-64. Not a public header.
  */
@@ -34,7 +35,7 @@
 #define M_BITS _mm256_movemask_pd
 #endif
 
-#include "simd_x86.h" /* the operations every x86 backend spells alike */
+#include "x86.h" /* the operations every x86 backend spells alike */
 #define V_ROUND(a) QN_VP(round)(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
 #define V_FLOOR(a) QN_VP(floor)(a)
 #define QN_VSIGN V_SET(-(QN_REAL)0)
@@ -48,7 +49,7 @@
 #define V_GE(a, b) QN_VP(cmp)(a, b, _CMP_GE_OQ)
 /* signbit(a) as a mask: the integer lanes below zero */
 #define V_SIGNMASK(a) QN_VCAST_R(QN_VI(cmpgt)(_mm256_setzero_si256(), QN_VCAST_I(a)))
-/* m ? a : b: three one-cycle logic operations beat blendv here (and need whole-lane masks) */
+/* m ? a : b by three one-cycle logic operations rather than blendv (whole-lane masks) */
 #define V_SEL(m, a, b) QN_VP(or)(QN_VP(and)(m, a), QN_VP(andnot)(m, b))
 #define V_MASKED(m, a) QN_VP(and)(m, a)        /* m ? a : 0 */
 #define M_AND(a, b) QN_VP(and)(a, b)
@@ -172,7 +173,9 @@ QN_VFN void QN_V(store3)(double *p, size_t s, __m256d a, __m256d b, __m256d c, _
 
 #endif
 
-#include "simd_impl.h"
+#include "elementary.h"
+#include "kernels.h"
+#include "end.h"
 
 #undef QN_VP
 #undef QN_VI

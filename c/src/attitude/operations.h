@@ -1,7 +1,7 @@
 /*
- * operations_impl.h — composition, rotation of vectors, rotation vectors,
+ * operations.h — composition, rotation of vectors, rotation vectors,
  * distances, interpolation, averaging and vector alignment, written once for
- * both precisions (included by attitude.c after attitude_impl.h, whose helpers
+ * both precisions (included by attitude.c after conversions.h, whose helpers
  * it uses). Not a public header.
  */
 
@@ -142,7 +142,7 @@ static QN_REAL QN_S(half_angle4)(const QN_QUAT *a, QN_QUAT *b)
     d[0] = a->x - b->x, d[1] = a->y - b->y, d[2] = a->z - b->z, d[3] = a->w - b->w;
     sx = a->x + b->x, sy = a->y + b->y, sz = a->z + b->z, sw = a->w + b->w;
     d2 = QN_S(scale_norm2)(d, 4, &e); /* |a - b| may be far below the squares' range */
-    return QN_S(fast_atan2)(QN_M(ldexp)(QN_M(sqrt)(d2), e),
+    return QN_S(qn_atan2)(QN_M(ldexp)(QN_M(sqrt)(d2), e),
                             QN_M(sqrt)(sx * sx + sy * sy + sz * sz + sw * sw));
 }
 
@@ -156,7 +156,11 @@ QN_REAL QN_S(qn_angle_between)(QN_QUAT p, QN_QUAT q)
 /* sin(x)/x, 1 at 0 */
 static QN_REAL QN_S(sinc)(QN_REAL x)
 {
-    return x == 0 ? 1 : QN_M(sin)(x) / x;
+    QN_REAL s, c;
+    if (x == 0)
+        return 1;
+    QN_S(qn_sincos)(x, &s, &c);
+    return s / x;
 }
 
 QN_QUAT QN_S(qn_slerp)(QN_QUAT p, QN_QUAT q, QN_REAL t)

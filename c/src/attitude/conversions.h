@@ -1,114 +1,26 @@
 /*
- * attitude_impl.h — the attitude formulas, written once for both precisions.
- *
- * Included twice by attitude.c: once with QN_REAL = double and once with
- * QN_REAL = float. QN_S(name) appends the precision's suffix to a type or
- * function name (qn_quat / qn_quatf), QN_M(fn) picks the <math.h> function
- * (sqrt / sqrtf). Not a public header.
+ * conversions.h — quaternions to and from axis-angle, DCMs (AN002 §3), 3-2-1
+ * angles by DCM, MRPs and Gibbs vectors, the nearest rotation to a matrix, and
+ * AN002 §5's quaternion rate (included by attitude.c once per precision, after
+ * common.h). Not a public header.
  */
-
-#include "atan2_impl.h"
-
-#define QN_QUAT QN_S(qn_quat)
-#define QN_VEC3 QN_S(qn_vec3)
-#define QN_YPR QN_S(qn_ypr)
-#define QN_DCM QN_S(qn_dcm)
-#define QN_AXIS_ANGLE QN_S(qn_axis_angle)
-#define QN_EULER QN_S(qn_euler)
-#define QN_C(x) ((QN_REAL)(x))
-
-static const QN_QUAT QN_S(nan_quat) = {NAN, NAN, NAN, NAN};
-static const QN_YPR QN_S(nan_ypr) = {NAN, NAN, NAN};
-static const QN_EULER QN_S(nan_euler) = {NAN, NAN, NAN};
-static const QN_VEC3 QN_S(nan_vec3) = {NAN, NAN, NAN};
-
-static QN_DCM QN_S(nan_dcm)(void)
-{
-    QN_DCM C;
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            C.m[i][j] = NAN;
-    return C;
-}
-
-/* The squared norm of v[0..n-1] * 2^-*e. When the squares would overflow, or
- * underflow far enough to cost digits, v is scaled in place by the exact power
- * of two 2^-*e (every conversion is scale-invariant, so results are unchanged);
- * otherwise *e = 0. Returns 0 for a zero or non-finite v. */
-static QN_REAL QN_S(scale_norm2)(QN_REAL *v, int n, int *e)
-{
-    QN_REAL n2 = 0, m = 0;
-    int i;
-    *e = 0;
-    for (i = 0; i < n; i++)
-        n2 += v[i] * v[i];
-    if (n2 >= QN_NORM2_LO && n2 <= QN_NORM2_HI) /* false for NaN */
-        return n2;
-    for (i = 0; i < n; i++) {
-        if (!isfinite(v[i]))
-            return 0;
-        m = QN_M(fmax)(m, QN_M(fabs)(v[i]));
-    }
-    if (m == 0)
-        return 0;
-    QN_M(frexp)(m, e);
-    n2 = 0;
-    for (i = 0; i < n; i++) {
-        v[i] = QN_M(ldexp)(v[i], -*e);
-        n2 += v[i] * v[i];
-    }
-    return n2;
-}
-
-/* atan2 with the result folded into (-pi, pi]: atan2 gives -pi for a -0 or
- * vanishing negative imaginary part, the same angle as +pi. */
-static QN_REAL QN_S(arg)(QN_REAL im, QN_REAL re)
-{
-    QN_REAL a = QN_S(fast_atan2)(im, re);
-    return a <= -QN_C(QN_PI_LITERAL) ? QN_C(QN_PI_LITERAL) : a;
-}
-
-/* A DCM is accepted when det(C) is positive and finite; this rejects
- * non-finite entries, singular matrices and reflections in one test. */
-static int QN_S(dcm_valid)(const QN_DCM *C)
-{
-    const QN_REAL(*m)[3] = C->m;
-    QN_REAL det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                  m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                  m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    return det > 0 && det <= QN_REAL_MAX;
-}
-
-/* v / |v| with the sign that makes the scalar part non-negative. */
-static QN_QUAT QN_S(unit_positive)(const QN_REAL v[4])
-{
-    QN_QUAT q;
-    QN_REAL k = 1 / QN_M(sqrt)(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-    if (v[3] < 0)
-        k = -k;
-    q.x = v[0] * k;
-    q.y = v[1] * k;
-    q.z = v[2] * k;
-    q.w = v[3] * k;
-    return q;
-}
 
 QN_QUAT QN_S(qn_axis_angle_to_quat)(QN_VEC3 axis, QN_REAL angle)
 {
     QN_QUAT q;
     QN_REAL e[3] = {axis.x, axis.y, axis.z};
-    QN_REAL n2, s;
+    QN_REAL n2, s, c;
     int ex;
     /* e is scaled to a normal range, so e/|e| is exact to rounding even for a subnormal axis */
     n2 = QN_S(scale_norm2)(e, 3, &ex);
     if (n2 == 0 || !isfinite(angle))
         return QN_S(nan_quat);
-    s = QN_M(sin)(angle / 2) / QN_M(sqrt)(n2);
+    QN_S(qn_sincos)(angle / 2, &s, &c);
+    s /= QN_M(sqrt)(n2);
     q.x = e[0] * s;
     q.y = e[1] * s;
     q.z = e[2] * s;
-    q.w = QN_M(cos)(angle / 2);
+    q.w = c;
     return q;
 }
 
@@ -129,7 +41,7 @@ QN_AXIS_ANGLE QN_S(qn_quat_to_axis_angle)(QN_QUAT q)
     s = QN_M(sqrt)(QN_S(scale_norm2)(v, 3, &ex));
     t = QN_M(ldexp)(s, ex);
     r.angle = t < QN_REAL_MIN ? QN_M(ldexp)(2 * s / QN_M(fabs)(v[3]), ex)
-                              : 2 * QN_S(fast_atan2)(t, QN_M(fabs)(v[3]));
+                              : 2 * QN_S(qn_atan2)(t, QN_M(fabs)(v[3]));
     if (s == 0) {
         r.axis.x = 0;
         r.axis.y = 0;
@@ -141,204 +53,6 @@ QN_AXIS_ANGLE QN_S(qn_quat_to_axis_angle)(QN_QUAT q)
     r.axis.y = v[1] / k;
     r.axis.z = v[2] / k;
     return r;
-}
-
-/*
- * Quaternion to Euler angles, after Bernardes & Viollet 2022 ("Quaternion to
- * Euler angles conversion: a direct, general and computationally efficient
- * method", PLoS ONE 17(11)), worked out for this library's conventions; one
- * code path for all sequences. For the intrinsic sequence i-j-k with half
- * angles a, b, g (q = qi(2a) qj(2b) qk(2g), Hamilton products), let m be the
- * axis that is neither i nor j and s = +1 when (i, j, m) is cyclic (xyz, yzx,
- * zxy), else -1. Two complex numbers Z1, Z2 carry the outer angles:
- *   proper Euler (k == i)  Z1 = w + i v_i                 = cos b e^{i(a + g)}
- *                          Z2 = v_j + i s v_m             = sin b e^{i(a - g)}
- *   Tait-Bryan (k == m)    Z1 = (w + s v_j) + i(v_i + v_k) = (cos b + s sin b) e^{i(a + g)}
- *                          Z2 = (w - s v_j) + i(v_i - v_k) = (cos b - s sin b) e^{i(a - g)}
- * so the first angle is arg(Z1 Z2), the third arg(Z1 conj(Z2)), and the middle
- *   proper:     sin = 2 |Z1| |Z2|,           cos = |Z1|^2 - |Z2|^2
- *   Tait-Bryan: sin = 2 (w v_j + s v_i v_k), cos = |Z1| |Z2|
- * (for |q| = 1; every term has degree 2 in q, so atan2 takes any scale). Near
- * the lock one of Z1, Z2 is tiny, but it is made of input components or of a
- * difference of nearly equal ones, which is exact (Sterbenz): the angles stay
- * those of the exact input up to the lock. At the lock (Z1 or Z2 exactly 0)
- * only a - g or a + g is defined; it goes into the first angle, or, with
- * zero_first, into the third (the extrinsic sequences, which are intrinsic
- * ones reversed, keep scipy's rule of a zero third angle in their own order).
- *
- * euler_terms: Z1 = z[0] + i z[1] and Z2 = z[2] + i z[3] for q scaled by
- * scale_norm2, and for Tait-Bryan z[4] = the middle angle's sine term; returns
- * 0 for an invalid q.
- */
-static inline int QN_S(euler_terms)(QN_QUAT q, int i, int j, int k, QN_REAL z[5])
-{
-    QN_REAL v[4] = {q.x, q.y, q.z, q.w};
-    const int m = 3 - i - j, cyclic = (j - i + 3) % 3 == 1;
-    int e;
-    if (QN_S(scale_norm2)(v, 4, &e) == 0)
-        return 0;
-    if (i == k) {
-        z[0] = v[3];
-        z[1] = v[i];
-        z[2] = v[j];
-        z[3] = cyclic ? v[m] : -v[m];
-    } else {
-        QN_REAL sj = cyclic ? v[j] : -v[j];
-        z[0] = v[3] + sj;
-        z[1] = v[i] + v[k];
-        z[2] = v[3] - sj;
-        z[3] = v[i] - v[k];
-        z[4] = 2 * (v[3] * v[j] + v[i] * (cyclic ? v[k] : -v[k]));
-    }
-    return 1;
-}
-
-/* (x, y) times the power of two that brings the larger magnitude into [0.5, 1);
- * not both zero. */
-static void QN_S(unit_exponent)(QN_REAL *x, QN_REAL *y)
-{
-    int e;
-    QN_M(frexp)(QN_M(fmax)(QN_M(fabs)(*x), QN_M(fabs)(*y)), &e);
-    *x = QN_M(ldexp)(*x, -e);
-    *y = QN_M(ldexp)(*y, -e);
-}
-
-/* The angles t[0..2] of the intrinsic sequence i-j-k (see above); returns 0 for
- * an invalid q. */
-static inline int QN_S(euler_of_quat)(QN_QUAT q, int i, int j, int k, int zero_first, QN_REAL t[3])
-{
-    QN_REAL z[5], a, b, c, d, n1, n2, p, lock;
-    if (!QN_S(euler_terms)(q, i, j, k, z))
-        return 0;
-    a = z[0];
-    b = z[1];
-    c = z[2];
-    d = z[3];
-    n1 = a * a + b * b;
-    n2 = c * c + d * d;
-    p = QN_M(sqrt)(n1 * n2);
-    t[1] = i == k ? QN_S(fast_atan2)(2 * p, n1 - n2) : QN_S(fast_atan2)(z[4], p);
-    if (a == 0 && b == 0) { /* only a - g: arg(Z2^2) */
-        lock = 2 * c * d;
-        lock = QN_S(arg)(zero_first ? -lock : lock, c * c - d * d);
-    } else if (c == 0 && d == 0) { /* only a + g: arg(Z1^2) */
-        lock = QN_S(arg)(2 * a * b, a * a - b * b);
-    } else {
-        if (!(n1 * n2 >= QN_REAL_MIN)) {
-            /* |Z1| |Z2| so small that the products below would underflow (q's
-             * components spanning most of the exponent range): scale Z1 and Z2 by
-             * powers of two, which changes no argument, and no bit where nothing
-             * underflows */
-            QN_S(unit_exponent)(&a, &b);
-            QN_S(unit_exponent)(&c, &d);
-        }
-        t[0] = QN_S(arg)(a * d + b * c, a * c - b * d);
-        t[2] = QN_S(arg)(b * c - a * d, a * c + b * d);
-        return 1;
-    }
-    t[0] = zero_first ? 0 : lock;
-    t[2] = zero_first ? lock : 0;
-    return 1;
-}
-
-/* Euler angles of the intrinsic sequence i-j-k to quaternion: the Hamilton
- * product qi(t0) qj(t1) qk(t2), formed as p = qi qj and then p qk, with w >= 0. */
-static inline QN_QUAT QN_S(quat_of_euler)(const QN_REAL t[3], int i, int j, int k)
-{
-    QN_REAL ca = QN_M(cos)(t[0] / 2), sa = QN_M(sin)(t[0] / 2);
-    QN_REAL cb = QN_M(cos)(t[1] / 2), sb = QN_M(sin)(t[1] / 2);
-    QN_REAL cg = QN_M(cos)(t[2] / 2), sg = QN_M(sin)(t[2] / 2);
-    QN_REAL p[4], r[4];
-    const int m = 3 - i - j, u = (k + 1) % 3, v = (k + 2) % 3;
-    QN_QUAT q;
-    /* p = qi(t0) qj(t1): e_i e_j = +-e_m, + when (i, j, m) is cyclic */
-    p[3] = ca * cb;
-    p[i] = sa * cb;
-    p[j] = ca * sb;
-    p[m] = (j - i + 3) % 3 == 1 ? sa * sb : -(sa * sb);
-    /* r = p qk(t2), with e_u e_k = -e_v and e_v e_k = e_u for the cyclic (k, u, v) */
-    r[3] = p[3] * cg - p[k] * sg;
-    r[k] = p[k] * cg + p[3] * sg;
-    r[u] = p[u] * cg + p[v] * sg;
-    r[v] = p[v] * cg - p[u] * sg;
-    if (r[3] < 0) {
-        r[0] = -r[0];
-        r[1] = -r[1];
-        r[2] = -r[2];
-        r[3] = -r[3];
-    }
-    q.x = r[0];
-    q.y = r[1];
-    q.z = r[2];
-    q.w = r[3];
-    return q;
-}
-
-/* 3-2-1 is the intrinsic sequence z-y-x: the same code as qn_quat_to_euler(q, "ZYX"),
- * so the same bits, and as fast as a routine of its own: the helpers are inline
- * and the constant axes specialize them (measured at -O2 and -O3; -Os does not
- * inline them and costs ~15%). */
-QN_YPR QN_S(qn_quat_to_ypr)(QN_QUAT q)
-{
-    QN_YPR r;
-    QN_REAL t[3];
-    if (!QN_S(euler_of_quat)(q, 2, 1, 0, 0, t))
-        return QN_S(nan_ypr);
-    r.yaw = t[0];
-    r.pitch = t[1];
-    r.roll = t[2];
-    return r;
-}
-
-QN_QUAT QN_S(qn_ypr_to_quat)(QN_YPR ypr)
-{
-    /* q = qz(yaw) qy(pitch) qx(roll) */
-    const QN_REAL t[3] = {ypr.yaw, ypr.pitch, ypr.roll};
-    return QN_S(quat_of_euler)(t, 2, 1, 0);
-}
-
-/* The public functions take any sequence: an extrinsic a0-a1-a2 is the intrinsic
- * a2-a1-a0 with the angles reversed (qn_seq_intrinsic, attitude.c). */
-QN_EULER QN_S(qn_quat_to_euler)(QN_QUAT q, qn_euler_seq seq)
-{
-    QN_EULER r;
-    QN_REAL t[3];
-    int ax[3];
-    const int ext = seq.extrinsic;
-    if (!qn_seq_intrinsic(seq, ax) || !QN_S(euler_of_quat)(q, ax[0], ax[1], ax[2], ext, t))
-        return QN_S(nan_euler);
-    r.first = t[ext ? 2 : 0];
-    r.second = t[1];
-    r.third = t[ext ? 0 : 2];
-    return r;
-}
-
-QN_QUAT QN_S(qn_euler_to_quat)(QN_EULER angles, qn_euler_seq seq)
-{
-    QN_REAL t[3];
-    int ax[3];
-    const int ext = seq.extrinsic;
-    if (!qn_seq_intrinsic(seq, ax))
-        return QN_S(nan_quat);
-    t[0] = ext ? angles.third : angles.first;
-    t[1] = angles.second;
-    t[2] = ext ? angles.first : angles.third;
-    return QN_S(quat_of_euler)(t, ax[0], ax[1], ax[2]);
-}
-
-int QN_S(qn_gimbal_locked)(QN_QUAT q, qn_euler_seq seq, QN_REAL tol)
-{
-    QN_REAL z[5], z1, z2;
-    int ax[3];
-    if (!qn_seq_intrinsic(seq, ax) || !QN_S(euler_terms)(q, ax[0], ax[1], ax[2], z))
-        return 0;
-    /* |Z1|, |Z2| are cos b +- sin b (Tait-Bryan) or cos b, sin b (proper) times |q|:
-     * the distance of the middle angle to the lock is 2 atan2(smaller, larger),
-     * and hypot keeps it non-zero unless Z1 or Z2 is exactly zero, which is
-     * where qn_quat_to_euler applies its lock rule */
-    z1 = QN_M(hypot)(z[0], z[1]);
-    z2 = QN_M(hypot)(z[2], z[3]);
-    return 2 * QN_S(fast_atan2)(QN_M(fmin)(z1, z2), QN_M(fmax)(z1, z2)) <= tol;
 }
 
 /* Modified Rodrigues parameters and Gibbs vectors as in Shuster 1993 ("A survey
@@ -584,12 +298,13 @@ QN_QUAT QN_S(qn_dcm_to_quat_nearest)(QN_DCM C)
 QN_DCM QN_S(qn_ypr_to_dcm)(QN_YPR ypr)
 {
     QN_DCM C;
-    QN_REAL cy = QN_M(cos)(ypr.yaw), sy = QN_M(sin)(ypr.yaw);
-    QN_REAL cp = QN_M(cos)(ypr.pitch), sp = QN_M(sin)(ypr.pitch);
-    QN_REAL cr = QN_M(cos)(ypr.roll), sr = QN_M(sin)(ypr.roll);
+    QN_REAL cy, sy, cp, sp, cr, sr;
     /* row 0 lacks roll and C02 lacks yaw: a non-finite angle must not leave them finite */
     if (!(isfinite(ypr.yaw) && isfinite(ypr.pitch) && isfinite(ypr.roll)))
         return QN_S(nan_dcm)();
+    QN_S(qn_sincos)(ypr.yaw, &sy, &cy);
+    QN_S(qn_sincos)(ypr.pitch, &sp, &cp);
+    QN_S(qn_sincos)(ypr.roll, &sr, &cr);
     C.m[0][0] = cp * cy;
     C.m[0][1] = cp * sy;
     C.m[0][2] = -sp;
@@ -619,7 +334,7 @@ QN_YPR QN_S(qn_dcm_to_ypr)(QN_DCM C)
     QN_REAL re, im;
     if (!QN_S(dcm_valid)(&C))
         return QN_S(nan_ypr);
-    r.pitch = QN_S(fast_atan2)(-m[0][2], QN_M(sqrt)(m[0][0] * m[0][0] + m[0][1] * m[0][1]));
+    r.pitch = QN_S(qn_atan2)(-m[0][2], QN_M(sqrt)(m[0][0] * m[0][0] + m[0][1] * m[0][1]));
     if (m[0][0] == 0 && m[0][1] == 0) { /* exact lock: C = R2(+-90) R3(yaw) */
         r.roll = 0;
         r.yaw = QN_S(arg)(-m[1][0], m[1][1]);

@@ -9,53 +9,6 @@
 #define YPR QN_S(qn_ypr)
 #define DCM QN_S(qn_dcm)
 
-#include "../src/atan2_impl.h"
-
-/* fast_atan2 against the C library's (in float against the double result):
- * error in ulps of the result, over
- * ratios from 1e-30 to 1e30, all four quadrants, and C99's special values. */
-static void QN_S(test_atan2)(void)
-{
-    unsigned long seed = 987654321;
-    double worst = 0, wy = 0, wx = 0;
-    int n;
-    const QN_REAL sp[] = {0, -(QN_REAL)0, 1, -1, (QN_REAL)INFINITY, -(QN_REAL)INFINITY};
-    unsigned i, j;
-    for (n = 0; n < 400000; n++) {
-        QN_REAL y, x, got;
-        double ref, ulp;
-        seed = seed * 6364136223846793005UL + 1442695040888963407UL;
-        y = (QN_REAL)((double)((seed >> 20) & 0xFFFFF) / 1048576.0 - 0.5);
-        x = (QN_REAL)((double)((seed >> 40) & 0xFFFFF) / 1048576.0 - 0.5);
-        if (n % 2)
-            y = (QN_REAL)ldexp(y, (int)((seed >> 8) % 200) - 100);
-        got = QN_S(fast_atan2)(y, x);
-        ref = atan2((double)y, (double)x);
-        ulp = ldexp(1.0, ilogb((QN_REAL)ref) - (QN_MANT_DIG - 1));
-        if (ref == 0) {
-            CHECK(got == 0, "atan2: zero results exact");
-        } else if (fabs(got - ref) / ulp > worst) {
-            worst = fabs(got - ref) / ulp;
-            wy = y, wx = x;
-        }
-    }
-    printf("fast_atan2 (%s): max error %.2f ulp (at y = %.17g, x = %.17g)\n",
-           sizeof(QN_REAL) == 8 ? "double" : "float", worst, wy, wx);
-    CHECK(worst <= (sizeof(QN_REAL) == 8 ? 1 : 1.5),
-          "fast_atan2 within 1 ulp (float: 1.5) of the C library's atan2");
-    for (i = 0; i < sizeof sp / sizeof sp[0]; i++)
-        for (j = 0; j < sizeof sp / sizeof sp[0]; j++) {
-            double ref = atan2((double)sp[i], (double)sp[j]);
-            QN_REAL got = QN_S(fast_atan2)(sp[i], sp[j]);
-            if (!(got == (QN_REAL)ref && !signbit(got) == !signbit(ref)))
-                fprintf(stderr, "  atan2(%g, %g) = %.17g, expected %.17g\n", (double)sp[i],
-                        (double)sp[j], (double)got, ref);
-            CHECK(got == (QN_REAL)ref && !signbit(got) == !signbit(ref), "atan2 special values");
-        }
-    CHECK(isnan(QN_S(fast_atan2)((QN_REAL)NAN, 1)) && isnan(QN_S(fast_atan2)(1, (QN_REAL)NAN)),
-          "atan2 NaN");
-}
-
 static QUAT QN_S(quat)(double x, double y, double z, double w)
 {
     QUAT q;
@@ -647,55 +600,6 @@ static double QN_S(max_diff)(const QN_REAL *a, const QN_REAL *b, int k)
         CHECK(e_ <= 4 * TOL, what ": within a few ulp of the single-value function");          \
     } while (0)
 
-/* The streaming stores of large outputs (quat_to_dcm_n and multiply_n from
- * QN_STREAM_MIN bytes of output on): at the first n that streams (whole groups and a
- * tail), at every offset of the output in a 64-byte line and in place, the bits of
- * calls in pieces below the threshold (ordinary stores); one element less too. The
- * inputs repeat the BATCH_N of test_batch, invalid and rescaled ones included. */
-#define STREAM_PIECE 4096
-static void QN_S(test_batch_stream)(const QUAT *q0, const QUAT *p0)
-{
-    const size_t line = 64 / sizeof(QN_REAL);
-    const size_t nd = (QN_STREAM_MIN + sizeof(DCM) - 1) / sizeof(DCM);
-    const size_t nq = (QN_STREAM_MIN + sizeof(QUAT) - 1) / sizeof(QUAT);
-    const size_t nmax = nq > nd ? nq : nd;
-    QUAT *q = malloc(nmax * sizeof *q), *p = malloc(nmax * sizeof *p);
-    QUAT *mref = malloc(nq * sizeof *mref);
-    DCM *Cref = malloc(nd * sizeof *Cref);
-    QN_REAL *raw = malloc(nmax * sizeof(DCM) + 2 * 64), *base;
-    size_t i, off;
-    int same_dcm = 1, same_mul = 1;
-    if (!q || !p || !mref || !Cref || !raw) {
-        CHECK(0, "streaming test: memory");
-        free(q), free(p), free(mref), free(Cref), free(raw);
-        return;
-    }
-    base = raw + (line - (uintptr_t)raw / sizeof(QN_REAL) % line); /* on a line */
-    for (i = 0; i < nmax; i++)
-        q[i] = q0[i % BATCH_N], p[i] = p0[(i + 5) % BATCH_N];
-    for (i = 0; i < nd; i += STREAM_PIECE)
-        QN_S(qn_quat_to_dcm_n)(q + i, Cref + i, nd - i < STREAM_PIECE ? nd - i : STREAM_PIECE);
-    for (i = 0; i < nq; i += STREAM_PIECE)
-        QN_S(qn_multiply_n)(p + i, q + i, mref + i, nq - i < STREAM_PIECE ? nq - i : STREAM_PIECE);
-    for (off = 0; off < line; off++) {
-        DCM *C = (DCM *)(void *)(base + off);
-        QUAT *m = (QUAT *)(void *)(base + off);
-        QN_S(qn_quat_to_dcm_n)(q, C, nd);
-        same_dcm &= memcmp(C, Cref, nd * sizeof *C) == 0;
-        QN_S(qn_multiply_n)(p, q, m, nq);
-        same_mul &= memcmp(m, mref, nq * sizeof *m) == 0;
-    }
-    CHECK(same_dcm, "quat_to_dcm_n streaming at QN_STREAM_MIN: the bits of pieces, any offset");
-    CHECK(same_mul, "multiply_n streaming at QN_STREAM_MIN: the bits of pieces, any offset");
-    QN_S(qn_quat_to_dcm_n)(q, (DCM *)(void *)(base + 1), nd - 1);
-    CHECK(memcmp(base + 1, Cref, (nd - 1) * sizeof(DCM)) == 0, "quat_to_dcm_n below QN_STREAM_MIN");
-    memcpy(base + 3, p, nq * sizeof *p);
-    QN_S(qn_multiply_n)((QUAT *)(void *)(base + 3), q, (QUAT *)(void *)(base + 3), nq);
-    CHECK(memcmp(base + 3, mref, nq * sizeof *mref) == 0, "multiply_n streaming in place");
-    free(q), free(p), free(mref), free(Cref), free(raw);
-}
-#undef STREAM_PIECE
-
 static void QN_S(test_batch)(void)
 {
     static QUAT q[BATCH_N], p[BATCH_N], m[BATCH_N], m1[BATCH_N];
@@ -775,13 +679,11 @@ static void QN_S(test_batch)(void)
         QN_S(qn_to_ref_n)(q, v, r, BATCH_N);
         BATCH_CHECK("to_ref_n", QN_S(qn_to_ref_n)(&q[i_], &v[i_], &one_, 1), r, ref, 3);
     }
-    QN_S(test_batch_stream)(q, p);
 }
 
 static void QN_S(test_all)(void)
 {
     QN_S(test_batch)();
-    QN_S(test_atan2)();
     QN_S(test_operations)();
     QN_S(test_named_cases)();
     QN_S(test_identities)();

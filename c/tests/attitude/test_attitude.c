@@ -15,7 +15,7 @@
 
 #define QN_PI 3.14159265358979323846
 
-#include "check.h"
+#include "../check.h"
 
 #define QN_REAL double
 #define QN_S(name) name
@@ -27,6 +27,7 @@
 #define FD_H 1e-6
 #define FD_TOL 1e-8
 #include "test_attitude_impl.h"
+#include "test_scalar_batch.h"
 #undef QN_REAL
 #undef QN_S
 #undef QN_M
@@ -47,6 +48,7 @@
 #define FD_H 1e-2
 #define FD_TOL 1e-2
 #include "test_attitude_impl.h"
+#include "test_scalar_batch.h"
 
 /* ---- reference data: "label in... out..." per line, '#' comments ---- */
 
@@ -192,7 +194,7 @@ static const ref_spec refs[] = {
 
 static double wrap_pi(double a) { return fabs(remainder(a, 2 * QN_PI)); }
 
-/* error of got against the reference ref, as the issue defines it per kind; pi is the
+/* error of got against the reference ref, as README.md (Accuracy) defines it per kind; pi is the
  * working precision's (float pi is above the real one) */
 static double ref_error(enum kind kind, int nout, double pi, const double *in, const double *got,
                         const double *ref)
@@ -375,6 +377,8 @@ int main(int argc, char **argv)
     test_all();
     test_allf();
     test_coning();
+    test_scalar_batch(argc > 1 ? argv[1] : NULL);
+    test_scalar_batchf(argc > 1 ? argv[1] : NULL);
     if (argc > 1)
         for (k = 0; k < sizeof refs / sizeof refs[0]; k++)
             test_reference_file(argv[1], &refs[k]);

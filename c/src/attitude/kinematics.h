@@ -1,8 +1,8 @@
 /*
- * kinematics_impl.h — AN002 §5 put to use: body rate from q-dot, one-step
+ * kinematics.h — AN002 §5 put to use: body rate from q-dot, one-step
  * propagation, integration of a recorded rate series and of angle increments,
  * written once for both precisions (included by attitude.c after
- * operations_impl.h). Not a public header.
+ * operations.h). Not a public header.
  */
 
 QN_VEC3 QN_S(qn_body_rate)(QN_QUAT q, QN_QUAT qdot)

@@ -1,0 +1,238 @@
+/*
+ * test_scalar_batch.h — every batch function (qn_*_n) against its
+ * single-value function, bit for bit: over the inputs of the mpmath reference
+ * data (tests/reference/data, when its folder is given) and a million seeded
+ * random inputs of each kind (non-unit, rounded to float32, next to the gimbal
+ * lock, tiny and huge, invalid). Written once and included by test_attitude.c
+ * for double and for float (QN_REAL, QN_S as in c/src/attitude/common.h), so
+ * that it runs in every build of that test: the vector backend of the CPU,
+ * AVX2 alone, the portable loops, NEON.
+ */
+
+#define SB_QUAT QN_S(qn_quat)
+#define SB_VEC3 QN_S(qn_vec3)
+#define SB_YPR QN_S(qn_ypr)
+#define SB_DCM QN_S(qn_dcm)
+#define SB_CHUNK 4096 /* elements a batch call: whole vectors and a tail */
+#define SB_RANDOM 1000000
+
+typedef struct {
+    SB_QUAT q[SB_CHUNK], p[SB_CHUNK];
+    SB_YPR a[SB_CHUNK];
+    SB_DCM C[SB_CHUNK];
+    SB_VEC3 v[SB_CHUNK];
+} QN_S(sb_inputs);
+
+/* the first differences found, per function */
+static long QN_S(sb_mismatch)[7];
+static const char *const QN_S(sb_names)[7] = {"quat_to_ypr_n", "ypr_to_quat_n", "quat_to_dcm_n",
+                                        "dcm_to_quat_n", "multiply_n",    "to_body_n",
+                                        "to_ref_n"};
+
+#define SB_COMPARE(K, T, batch, single, n)                                                    \
+    do {                                                                                       \
+        static T got_[SB_CHUNK];                                                               \
+        size_t i_;                                                                             \
+        batch;                                                                                 \
+        for (i_ = 0; i_ < (n); i_++) {                                                         \
+            T one_ = single;                                                                   \
+            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && QN_S(sb_mismatch)[K]++ < 3)     \
+                fprintf(stderr, "  %s (%s) element %lu: batch and single value differ\n",      \
+                        QN_S(sb_names)[K], sizeof(QN_REAL) == 8 ? "double" : "float",              \
+                        (unsigned long)i_);                                                    \
+        }                                                                                      \
+    } while (0)
+
+/* all seven batch functions over the first n inputs of in */
+static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
+{
+    SB_COMPARE(0, SB_YPR, QN_S(qn_quat_to_ypr_n)(in->q, got_, n), QN_S(qn_quat_to_ypr)(in->q[i_]),
+               n);
+    SB_COMPARE(1, SB_QUAT, QN_S(qn_ypr_to_quat_n)(in->a, got_, n), QN_S(qn_ypr_to_quat)(in->a[i_]),
+               n);
+    SB_COMPARE(2, SB_DCM, QN_S(qn_quat_to_dcm_n)(in->q, got_, n), QN_S(qn_quat_to_dcm)(in->q[i_]),
+               n);
+    SB_COMPARE(3, SB_QUAT, QN_S(qn_dcm_to_quat_n)(in->C, got_, n), QN_S(qn_dcm_to_quat)(in->C[i_]),
+               n);
+    SB_COMPARE(4, SB_QUAT, QN_S(qn_multiply_n)(in->p, in->q, got_, n),
+               QN_S(qn_multiply)(in->p[i_], in->q[i_]), n);
+    SB_COMPARE(5, SB_VEC3, QN_S(qn_to_body_n)(in->q, in->v, got_, n),
+               QN_S(qn_to_body)(in->q[i_], in->v[i_]), n);
+    SB_COMPARE(6, SB_VEC3, QN_S(qn_to_ref_n)(in->q, in->v, got_, n),
+               QN_S(qn_to_ref)(in->q[i_], in->v[i_]), n);
+}
+
+/* ---- random inputs ---------------------------------------------------------- */
+
+static unsigned long long QN_S(sb_state) = 0x2545F4914F6CDD1DULL;
+
+static double QN_S(sb_uniform)(void) /* in [-1, 1) */
+{
+    QN_S(sb_state) = QN_S(sb_state) * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(QN_S(sb_state) >> 11) / 4503599627370496.0 - 1;
+}
+
+static unsigned QN_S(sb_pick)(unsigned n)
+{
+    return (unsigned)((QN_S(sb_uniform)() + 1) / 2 * n) % n;
+}
+
+/* a power of two for tiny and huge inputs, over most of the exponent range */
+static QN_REAL QN_S(sb_scale)(void)
+{
+    const int range = sizeof(QN_REAL) == 8 ? 1000 : 120;
+    return (QN_REAL)ldexp(1.0, (int)QN_S(sb_pick)(2 * range + 1) - range);
+}
+
+/* one quaternion of a random kind */
+static SB_QUAT QN_S(sb_quat)(void)
+{
+    SB_QUAT q;
+    double v[4], n = 0, s;
+    unsigned kind = QN_S(sb_pick)(8), i;
+    for (i = 0; i < 4; i++) {
+        v[i] = QN_S(sb_uniform)();
+        n += v[i] * v[i];
+    }
+    switch (kind) {
+    case 0: /* unit, rounded to float32 */
+    case 1:
+        for (i = 0; i < 4; i++)
+            v[i] = (float)(v[i] / sqrt(n));
+        break;
+    case 2: /* next to the lock of 3-2-1: w - y or w + y and x -+ z small */
+        s = QN_S(sb_pick)(2) ? 1 : -1;
+        v[1] = s * (v[3] + ldexp(v[1], -(int)QN_S(sb_pick)(60)));
+        v[2] = -s * (v[0] + ldexp(v[2], -(int)QN_S(sb_pick)(60)));
+        break;
+    case 3: /* exactly at the lock */
+        v[1] = v[3], v[2] = -v[0];
+        break;
+    case 4: /* tiny or huge, and components of very different sizes */
+        s = (double)QN_S(sb_scale)();
+        for (i = 0; i < 4; i++)
+            v[i] *= i == QN_S(sb_pick)(4) ? (double)QN_S(sb_scale)() : s;
+        break;
+    case 5: /* invalid now and then */
+        if (QN_S(sb_pick)(16) == 0)
+            v[QN_S(sb_pick)(4)] = QN_S(sb_pick)(2) ? NAN : INFINITY;
+        else if (QN_S(sb_pick)(16) == 0)
+            v[0] = v[1] = v[2] = v[3] = 0;
+        break;
+    default: /* non-unit */
+        break;
+    }
+    q.x = (QN_REAL)v[0], q.y = (QN_REAL)v[1], q.z = (QN_REAL)v[2], q.w = (QN_REAL)v[3];
+    return q;
+}
+
+static QN_REAL QN_S(sb_angle)(void)
+{
+    double a = 4 * QN_S(sb_uniform)();
+    switch (QN_S(sb_pick)(8)) {
+    case 0: /* next to a quarter turn: pitch at the lock */
+        return (QN_REAL)(QN_PI / 2 * (a > 0 ? 1 : -1) + ldexp(a, -(int)QN_S(sb_pick)(50)));
+    case 1: /* tiny */
+        return (QN_REAL)(a * (double)QN_S(sb_scale)() * 1e-3);
+    case 2: /* large, past the vector argument reduction now and then */
+        return (QN_REAL)(a * ldexp(1.0, (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 40 : 24)));
+    case 3:
+        return QN_S(sb_pick)(64) == 0 ? (QN_REAL)NAN : (QN_REAL)(float)a;
+    default:
+        return (QN_REAL)a;
+    }
+}
+
+static void QN_S(sb_random)(QN_S(sb_inputs) * in)
+{
+    size_t i;
+    for (i = 0; i < SB_CHUNK; i++) {
+        unsigned kind = QN_S(sb_pick)(4);
+        in->q[i] = QN_S(sb_quat)();
+        in->p[i] = QN_S(sb_quat)();
+        in->a[i].yaw = QN_S(sb_angle)(), in->a[i].pitch = QN_S(sb_angle)();
+        in->a[i].roll = QN_S(sb_angle)();
+        in->C[i] = QN_S(qn_quat_to_dcm)(QN_S(sb_quat)());
+        if (kind == 0) /* not orthonormal */
+            in->C[i].m[QN_S(sb_pick)(3)][QN_S(sb_pick)(3)] += (QN_REAL)QN_S(sb_uniform)();
+        else if (kind == 1) /* a reflection, or degenerate */
+            in->C[i].m[1][0] = -in->C[i].m[1][0], in->C[i].m[1][1] = -in->C[i].m[1][1],
+            in->C[i].m[1][2] = -in->C[i].m[1][2];
+        in->v[i].x = (QN_REAL)QN_S(sb_uniform)(), in->v[i].y = (QN_REAL)QN_S(sb_uniform)();
+        in->v[i].z = (QN_REAL)QN_S(sb_uniform)();
+        if (kind == 2) { /* tiny or huge, or zero */
+            QN_REAL s = QN_S(sb_pick)(16) ? QN_S(sb_scale)() : 0;
+            in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
+        }
+    }
+}
+
+/* ---- the reference data's inputs ------------------------------------------- */
+
+/* the first nin numbers of each row of dir/name.txt into out (up to max rows) */
+static size_t QN_S(sb_read)(const char *dir, const char *name, int nin, QN_REAL *out, size_t max)
+{
+    char path[1024], line[8192];
+    size_t rows = 0;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s.txt", dir, name);
+    f = fopen(path, "r");
+    CHECK(f != NULL, path);
+    if (f == NULL)
+        return 0;
+    while (rows < max && fgets(line, sizeof line, f)) {
+        char *p = strchr(line, ' '), *end;
+        int k;
+        if (line[0] == '#' || p == NULL)
+            continue;
+        for (k = 0; k < nin; k++, p = end)
+            out[rows * (size_t)nin + (size_t)k] = (QN_REAL)strtod(p, &end);
+        rows++;
+    }
+    fclose(f);
+    return rows;
+}
+
+static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
+{
+    size_t nq = QN_S(sb_read)(dir, "quat_to_ypr", 4, (QN_REAL *)(void *)in->q, SB_CHUNK);
+    size_t na = QN_S(sb_read)(dir, "ypr_to_quat", 3, (QN_REAL *)(void *)in->a, SB_CHUNK);
+    size_t nc = QN_S(sb_read)(dir, "dcm_to_quat", 9, (QN_REAL *)(void *)in->C, SB_CHUNK);
+    size_t n = nq < na ? nq : na, i;
+    n = n < nc ? n : nc;
+    CHECK(n > 0, "reference inputs for the scalar == batch test");
+    for (i = 0; i < n; i++) { /* second operands: other rows of the same files */
+        in->p[i] = in->q[nq - 1 - i];
+        in->v[i].x = in->a[na - 1 - i].yaw, in->v[i].y = in->a[na - 1 - i].pitch;
+        in->v[i].z = in->a[na - 1 - i].roll;
+    }
+    QN_S(sb_run)(in, n);
+}
+
+static void QN_S(test_scalar_batch)(const char *dir)
+{
+    static QN_S(sb_inputs) in;
+    long done;
+    int k, same = 1;
+    if (dir != NULL)
+        QN_S(sb_reference)(dir, &in);
+    for (done = 0; done < SB_RANDOM; done += SB_CHUNK) {
+        QN_S(sb_random)(&in);
+        QN_S(sb_run)(&in, SB_CHUNK - (size_t)(done / SB_CHUNK % 7)); /* tails of each length */
+    }
+    for (k = 0; k < 7; k++)
+        same &= QN_S(sb_mismatch)[k] == 0;
+    printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
+           qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
+           same ? "the same bits" : "DIFFERENT", SB_RANDOM);
+    for (k = 0; k < 7; k++)
+        CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
+}
+
+#undef SB_QUAT
+#undef SB_VEC3
+#undef SB_YPR
+#undef SB_DCM
+#undef SB_CHUNK
+#undef SB_RANDOM
+#undef SB_COMPARE
