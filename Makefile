@@ -57,7 +57,8 @@ $(BUILD)/test_vn: c/tests/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_H
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/test_vn.c c/src/vn_protocol.c c/src/attitude/attitude.c -lm -o $@
 
 # the same tests on AVX2 where the CPU has AVX-512 too (QN_NO_AVX512) and on the portable
-# loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the vector functions' accuracy
+# loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the accuracy of atan2, sin
+# and cos on one lane (the single-value functions') and on every vector backend of the build
 $(BUILD)/test_attitude_avx2: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@

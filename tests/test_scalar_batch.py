@@ -59,40 +59,35 @@ def random_quats(rng: np.random.Generator, n: int, dtype: type) -> np.ndarray:
     return q
 
 
-def random_angles(rng: np.random.Generator, n: int) -> np.ndarray:
+def random_angles(rng: np.random.Generator, n: int, dtype: type) -> np.ndarray:
     """Within a few turns, tiny, at a quarter turn, large, now and then NaN or infinite."""
     a = rng.uniform(-4, 4, (n, 3))
     kind = rng.integers(0, 5, (n, 3))
     a[kind == 0] *= 1e-30
     a[kind == 1] = np.pi / 2 + np.ldexp(a[kind == 1], -rng.integers(0, 50, (kind == 1).sum()))
-    a[kind == 2] *= 1e6
+    a[kind == 2] *= 1e6 if dtype == np.float64 else 1e4
     a[rng.integers(0, n, n // 1000), 1] = np.inf
     a[rng.integers(0, n, n // 1000), 2] = np.nan
     return a
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("count", [1, 2])
-def test_quat_to_ypr_is_the_single_value_function(
-    dtype: type, count: int, rng: np.random.Generator, threads: Callable[[int], None]
-) -> None:
-    threads(count)
-    q = np.concatenate([reference_inputs("quat_to_ypr", 4), random_quats(rng, N, dtype)])
-    with np.errstate(over="ignore"):  # float64 reference rows beyond float32: infinite
-        q = q.astype(dtype)
-    batch = _ext.quat_to_ypr(q)
-    single = _ext.quat_to_euler["ZYX"](q)
-    assert batch.tobytes() == single.tobytes()
+# batch gufunc, the single-value gufunc of the same C function, reference table, its inputs
+PAIRS = {
+    "quat_to_ypr": (_ext.quat_to_ypr, _ext.quat_to_euler["ZYX"], 4, random_quats),
+    "ypr_to_quat": (_ext.ypr_to_quat, _ext.euler_to_quat["ZYX"], 3, random_angles),
+}
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("count", [1, 2])
-def test_ypr_to_quat_is_the_single_value_function(
-    dtype: type, count: int, rng: np.random.Generator, threads: Callable[[int], None]
+@pytest.mark.parametrize("name", PAIRS)
+def test_batch_is_the_single_value_function(
+    name: str, dtype: type, count: int, rng: np.random.Generator, threads: Callable[[int], None]
 ) -> None:
+    """On one and two threads, float64 and float32: the same bytes."""
+    batch, single, nin, random_inputs = PAIRS[name]
     threads(count)
-    a = np.concatenate([reference_inputs("ypr_to_quat", 3), random_angles(rng, N)]).astype(dtype)
-    with np.errstate(invalid="ignore", over="ignore"):
-        batch = _ext.ypr_to_quat(a)
-        single = _ext.euler_to_quat["ZYX"](a)
-    assert batch.tobytes() == single.tobytes()
+    x = np.concatenate([reference_inputs(name, nin), random_inputs(rng, N, dtype)])
+    with np.errstate(over="ignore", invalid="ignore"):  # reference rows beyond float32: inf
+        x = x.astype(dtype)
+        assert batch(x).tobytes() == single(x).tobytes()

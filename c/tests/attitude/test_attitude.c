@@ -16,6 +16,7 @@
 #define QN_PI 3.14159265358979323846
 
 #include "../check.h"
+#include "../reference_rows.h"
 
 #define QN_REAL double
 #define QN_S(name) name

@@ -169,35 +169,21 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
 
 /* ---- the reference data's inputs ------------------------------------------- */
 
-/* the first nin numbers of each row of dir/name.txt into out (up to max rows) */
-static size_t QN_S(sb_read)(const char *dir, const char *name, int nin, QN_REAL *out, size_t max)
+/* the first nin numbers of each row of dir/name.txt into out (up to SB_CHUNK rows) */
+static size_t QN_S(sb_read)(const char *dir, const char *name, int nin, QN_REAL *out)
 {
-    char path[1024], line[8192];
-    size_t rows = 0;
-    FILE *f;
-    snprintf(path, sizeof path, "%s/%s.txt", dir, name);
-    f = fopen(path, "r");
-    CHECK(f != NULL, path);
-    if (f == NULL)
-        return 0;
-    while (rows < max && fgets(line, sizeof line, f)) {
-        char *p = strchr(line, ' '), *end;
-        int k;
-        if (line[0] == '#' || p == NULL)
-            continue;
-        for (k = 0; k < nin; k++, p = end)
-            out[rows * (size_t)nin + (size_t)k] = (QN_REAL)strtod(p, &end);
-        rows++;
-    }
-    fclose(f);
-    return rows;
+    static double v[SB_CHUNK * 9];
+    int rows = read_rows(dir, name, nin, nin, v, NULL, SB_CHUNK), k;
+    for (k = 0; k < rows * nin; k++)
+        out[k] = (QN_REAL)v[k];
+    return (size_t)rows;
 }
 
 static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
 {
-    size_t nq = QN_S(sb_read)(dir, "quat_to_ypr", 4, (QN_REAL *)(void *)in->q, SB_CHUNK);
-    size_t na = QN_S(sb_read)(dir, "ypr_to_quat", 3, (QN_REAL *)(void *)in->a, SB_CHUNK);
-    size_t nc = QN_S(sb_read)(dir, "dcm_to_quat", 9, (QN_REAL *)(void *)in->C, SB_CHUNK);
+    size_t nq = QN_S(sb_read)(dir, "quat_to_ypr", 4, (QN_REAL *)(void *)in->q);
+    size_t na = QN_S(sb_read)(dir, "ypr_to_quat", 3, (QN_REAL *)(void *)in->a);
+    size_t nc = QN_S(sb_read)(dir, "dcm_to_quat", 9, (QN_REAL *)(void *)in->C);
     size_t n = nq < na ? nq : na, i;
     n = n < nc ? n : nc;
     CHECK(n > 0, "reference inputs for the scalar == batch test");

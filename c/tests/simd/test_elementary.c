@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "../reference_rows.h"
 
 /* The stated accuracy (ARCHITECTURE.md), in ulp of the exact result. */
 #define ATAN2_ULP 1.0
@@ -220,26 +221,7 @@ typedef struct {
 
 static int read_table(const char *dir, const char *name, int cols, table *t)
 {
-    char path[1024], line[1024];
-    FILE *f;
-    snprintf(path, sizeof path, "%s/%s.txt", dir, name);
-    f = fopen(path, "r");
-    CHECK(f != NULL, path);
-    if (f == NULL)
-        return 0;
-    t->n = 0;
-    while (fgets(line, sizeof line, f) && t->n < MAX_ROWS) {
-        char *p = strchr(line, ' '), *end;
-        int k;
-        if (line[0] == '#' || p == NULL)
-            continue;
-        t->is32[t->n] = strncmp(line, "f32_", 4) == 0;
-        for (k = 0; k < cols; k++, p = end)
-            t->v[t->n][k] = strtod(p, &end);
-        t->n++;
-    }
-    fclose(f);
-    CHECK(t->n > 0, "reference table has rows");
+    t->n = read_rows(dir, name, cols, 6, t->v[0], t->is32, MAX_ROWS);
     return t->n;
 }
 
