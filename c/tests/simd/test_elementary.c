@@ -398,6 +398,31 @@ static void test_special_values(void)
     CHECK(ok, "sin, cos: +-0, infinities, NaN as C99 (bit for bit)");
 }
 
+#if defined(QN_SIMD_AVX2)
+/* The two builds of the one-lane backend, by the C library's fma() and by the FMA
+ * instruction, give the same bits (fma() is correctly rounded, whichever way the C
+ * library computes it), over inputs of the whole range. */
+static void test_one_lane_builds(void)
+{
+    int i, same_bits = 1;
+    for (i = 0; i < 4 * SWEEP && qn_have_fma(); i++) {
+        double y = wide(-1074, 1023), x = i % 2 ? wide(-1074, 1023) : wide(-8, 8), s[2], c[2];
+        float yf = (float)wide(-149, 127), xf = (float)wide(-8, 8), sf[2], cf[2];
+        double r[2] = {atan2_1(y, x), atan2_1fma(y, x)};
+        float rf[2] = {atan2_1f(yf, xf), atan2_1fmaf(yf, xf)};
+        sincos_1(x, &s[0], &c[0]), sincos_1fma(x, &s[1], &c[1]);
+        sincos_1f(xf, &sf[0], &cf[0]), sincos_1fmaf(xf, &sf[1], &cf[1]);
+#define SAME_BITS(p) (memcmp(&(p)[0], &(p)[1], sizeof(p)[0]) == 0)
+        same_bits &= SAME_BITS(r) && SAME_BITS(rf) && SAME_BITS(s) && SAME_BITS(c) &&
+                     SAME_BITS(sf) && SAME_BITS(cf);
+#undef SAME_BITS
+    }
+    CHECK(same_bits, "one lane: fma() and the FMA instruction give the same bits");
+}
+#else
+static void test_one_lane_builds(void) {}
+#endif
+
 int main(int argc, char **argv)
 {
     static const isa isas[] = ISA_LIST;
@@ -415,6 +440,7 @@ int main(int argc, char **argv)
         if (argc > 1)
             test_mpmath(argv[1]);
     }
+    test_one_lane_builds();
     printf("%d passed, %d failed\n", checks - failures, failures);
     return failures != 0;
 }
