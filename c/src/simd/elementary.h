@@ -10,7 +10,7 @@
  * Minimax polynomials fitted by tests/reference/minimax.py (Remez exchange in
  * mpmath, then rounded to the working precision); the error of each rounded
  * polynomial, relative to the function, is printed there and is below 0.05
- * ulp (double) and 0.07 ulp (float). c/tests/test_simd.c measures the
+ * ulp (double) and 0.07 ulp (float). c/tests/simd/test_elementary.c measures the
  * functions against mpmath (tests/reference/data/atan2.txt, sincos.txt) and
  * long double over their whole ranges and holds them to 1 ulp.
  */

@@ -1,7 +1,7 @@
 /*
  * test_attitude_impl.h — the C core's tests, written once and included by
  * test_attitude.c for double and for float (QN_REAL, QN_S, QN_M, TOL as in
- * c/src/attitude_impl.h). Named nasty cases after Sophus' tests.
+ * c/src/attitude/common.h). Named nasty cases after Sophus' tests.
  */
 
 #define QUAT QN_S(qn_quat)
