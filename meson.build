@@ -14,7 +14,7 @@ threads_dep = dependency('threads')
 
 # The C core (c/), compiled into the extension; the binding adds no math.
 core_inc = include_directories('c/include')
-core_src = files('c/src/attitude.c')
+core_src = files('c/src/attitude/attitude.c')
 vn_src = files(
   'c/src/vn/ascii.c',
   'c/src/vn/binary_layout.c',

@@ -13,6 +13,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -571,28 +572,77 @@ def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) ->
             assert_bitwise(part, whole[start : start + n])
 
 
+# --- the batch functions give the bits of the single-value functions ----------------------
+#
+# The binding reaches the single-value qn_quat_to_euler and qn_euler_to_quat through the
+# 24-sequence gufuncs (one element at a time), and the batch qn_quat_to_ypr_n and
+# qn_ypr_to_quat_n (vector code, on several threads) through quat_to_ypr and ypr_to_quat;
+# "ZYX" is yaw, pitch, roll, so the two must agree bit for bit, on the reference inputs and
+# on random ones of every kind. The other batch functions have no single-value gufunc: the
+# C test c/tests/attitude/test_scalar_batch.h checks them.
+
+REFERENCE_DATA = Path(__file__).parent / "reference" / "data"
+N_SCALAR_BATCH = 200_000
+
+
+def reference_inputs(name: str, count: int) -> np.ndarray:
+    """The first `count` numbers after the label of each row of a reference table."""
+    rows = [
+        line.split()[1 : 1 + count]
+        for line in (REFERENCE_DATA / f"{name}.txt").read_text().splitlines()
+        if line and not line.startswith("#")
+    ]
+    return np.array(rows, dtype=np.float64)
+
+
+def mixed_quats(rng: np.random.Generator, n: int, dtype: type) -> np.ndarray:
+    """Non-unit, unit rounded to float32, next to and at the 3-2-1 lock, tiny and huge."""
+    q = rng.uniform(-1, 1, (n, 4))
+    kind = rng.integers(0, 6, n)
+    unit = kind == 0
+    q[unit] = (q[unit] / np.linalg.norm(q[unit], axis=1, keepdims=True)).astype(np.float32)
+    near = kind == 1  # w - y and x + z small (pitch near +90 degrees)
+    small = np.ldexp(rng.uniform(-1, 1, (n, 2)), -rng.integers(0, 50, (n, 2)))
+    q[near, 1] = q[near, 3] + small[near, 0]
+    q[near, 2] = -q[near, 0] + small[near, 1]
+    at = kind == 2
+    q[at, 1], q[at, 2] = q[at, 3], -q[at, 0]
+    scaled = kind == 3
+    e = 600 if dtype == np.float64 else 60
+    q[scaled] *= np.ldexp(1.0, rng.integers(-e, e, (scaled.sum(), 1)))
+    q[rng.integers(0, n, n // 1000), 0] = np.nan
+    return q
+
+
+def mixed_angles(rng: np.random.Generator, n: int, dtype: type) -> np.ndarray:
+    """Within a few turns, tiny, at a quarter turn, large, now and then NaN or infinite."""
+    a = rng.uniform(-4, 4, (n, 3))
+    kind = rng.integers(0, 5, (n, 3))
+    a[kind == 0] *= 1e-30
+    a[kind == 1] = np.pi / 2 + np.ldexp(a[kind == 1], -rng.integers(0, 50, (kind == 1).sum()))
+    a[kind == 2] *= 1e6 if dtype == np.float64 else 1e4
+    a[rng.integers(0, n, n // 1000), 1] = np.inf
+    a[rng.integers(0, n, n // 1000), 2] = np.nan
+    return a
+
+
+# batch gufunc, the single-value gufunc of the same C function, reference table, its inputs
+PAIRS = {
+    "quat_to_ypr": (_ext.quat_to_ypr, _ext.quat_to_euler["ZYX"], 4, mixed_quats),
+    "ypr_to_quat": (_ext.ypr_to_quat, _ext.euler_to_quat["ZYX"], 3, mixed_angles),
+}
+
+
 @pytest.mark.parametrize("dtype", DTYPES)
-@pytest.mark.parametrize("name", ["quat_to_dcm", "multiply"])
-def test_streaming_stores_give_the_same_bits(
-    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
+@pytest.mark.parametrize("count", [1, 2])
+@pytest.mark.parametrize("name", PAIRS)
+def test_batch_is_the_single_value_function(
+    name: str, dtype: type, count: int, rng: np.random.Generator, threads: Callable[[int], None]
 ) -> None:
-    """Outputs from _ext.STREAM_MIN bytes a thread on (the core's non-temporal stores, into
-    memory already written) at every offset in a 64-byte line, on one and two threads,
-    against calls in pieces below the threshold; and a new output (ordinary stores)."""
-    func, kinds = BATCH[name]
-    item = np.dtype(dtype).itemsize
-    shape = (9,) if name == "quat_to_dcm" else (4,)
-    n = 2 * -(-_ext.STREAM_MIN // (shape[0] * item)) + 3  # two threads' pieces stream
-    args = [inputs(k, n, dtype, rng) for k in kinds]
-    piece = _ext.STREAM_MIN // (4 * shape[0] * item)
-    expected = np.concatenate(
-        [func(*(a[i : i + piece] for a in args)) for i in range(0, n, piece)]
-    ).reshape(n, -1)
-    raw = np.ones(n * shape[0] + 64 // item)  # written: in memory
-    for count in (1, 2):
-        threads(count)
-        for offset in range(0, 64 // item):
-            out = raw.view(dtype)[offset : offset + n * shape[0]].reshape(n, -1)
-            func(*args, out=out.reshape(n, 3, 3) if name == "quat_to_dcm" else out)
-            assert_bitwise(out, expected)
-    assert_bitwise(func(*args).reshape(n, -1), expected)
+    """On one and two threads, float64 and float32: the same bytes."""
+    batch, single, nin, random_inputs = PAIRS[name]
+    threads(count)
+    x = np.concatenate([reference_inputs(name, nin), random_inputs(rng, N_SCALAR_BATCH, dtype)])
+    with np.errstate(over="ignore", invalid="ignore"):  # reference rows beyond float32: inf
+        x = x.astype(dtype)
+        assert batch(x).tobytes() == single(x).tobytes()

@@ -16,7 +16,7 @@ unsigned qn_vn_checksum8(const unsigned char *data, size_t n)
 
 /* CRC-16/CCITT with initial value 0, a byte at a time from a table: entry c
  * is the CRC of the byte c followed by zeros, i.e. c << 8 shifted through the
- * polynomial 0x1021 eight times (c/tests/test_vn.c recomputes every entry
+ * polynomial 0x1021 eight times (c/tests/vn/test_vn.c recomputes every entry
  * bitwise, and the published vectors check the whole). */
 static const unsigned short crc_table[256] = {
     0x0000, 0x1021, 0x2042, 0x3063, 0x4084, 0x50A5, 0x60C6, 0x70E7,

@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "check.h"
+#include "../check.h"
 
 static qn_vn_status parse(const char *s, unsigned flags, qn_vn_ascii *m)
 {
