@@ -720,7 +720,7 @@ def hamilton(a: Sequence[mpf], b: Sequence[mpf]) -> list[mpf]:
 def euler_lock_quat(seq: str, c: float, s_: float, first: bool) -> list[float]:
     """A quaternion exactly at seq's lock in any precision, from a pair (c, s_) with
     c^2 + s_^2 = 1/2 (Tait-Bryan) or 1 (proper): first selects Z1 = 0, else Z2 = 0
-    (Z1, Z2 as in c/src/attitude_impl.h)."""
+    (Z1, Z2 as in c/src/attitude/euler.h)."""
     i, j, k = seq_intrinsic(seq)
     m, e = 3 - i - j, perm_sign(i, j)
     v = [0.0, 0.0, 0.0, 0.0]
@@ -1054,7 +1054,7 @@ def write_table(
     return len(rows)
 
 
-# --- the vector atan2, sin and cos of c/src/simd_impl.h -----------------------------------------
+# --- the atan2, sin and cos of c/src/simd/elementary.h -----------------------------------------
 
 
 def head_tail(v: mpf) -> tuple[float, float]:

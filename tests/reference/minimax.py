@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Minimax polynomials of the vector atan, sin and cos in c/src/simd_impl.h.
+"""Minimax polynomials of the atan, sin and cos in c/src/simd/elementary.h.
 
 Each function is written as its leading terms plus a polynomial P in z = r^2
 (atan(r) = r + r^3 P, sin(r) = r + r^3 P, cos(r) = 1 - z/2 + z^2 P), and P is
 fitted by the Remez exchange algorithm (Remez 1934; see Cheney, "Introduction
 to Approximation Theory", 1966, ch. 3) to minimize the largest error relative
-to the function, over the reduced argument range of simd_impl.h. The
+to the function, over the reduced argument range of elementary.h. The
 coefficients are then rounded to the working precision and the error of the
 rounded polynomial is measured again at 2000 points; both are printed.
 
@@ -124,7 +124,7 @@ def table(fit: Fit, degree: int, dtype: type) -> None:
 
 
 def main() -> None:
-    # the reduced ranges of simd_impl.h (with a margin for rounding at the edges)
+    # the reduced ranges of elementary.h (with a margin for rounding at the edges)
     atan_r = mpf(7) / 16 * (1 + mpf("1e-6"))
     trig_r = mp.pi / 4 * (1 + mpf("1e-6"))
     for dtype, degrees in ((np.float64, (10, 5, 5)), (np.float32, (4, 2, 2))):
