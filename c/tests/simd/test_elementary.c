@@ -158,57 +158,35 @@ static void note(worst_case *w, double e, double a, double b)
 enum { MAX_LANES = 16 };
 static const isa *v;
 
-static void eval_atan2(const double *y, const double *x, double *r, int n)
-{
-    double by[MAX_LANES], bx[MAX_LANES], br[MAX_LANES];
-    int i, k;
-    for (i = 0; i < n; i += v->lanes) {
-        for (k = 0; k < v->lanes; k++)
-            by[k] = y[i + k < n ? i + k : i], bx[k] = x[i + k < n ? i + k : i];
-        v->atan2(by, bx, br);
-        for (k = 0; k < v->lanes && i + k < n; k++)
-            r[i + k] = br[k];
+/* eval_atan2 and eval_sincos, and their float versions (suffix f) */
+#define EVAL_FNS(F, T, LANES)                                                                  \
+    static void eval_atan2##F(const T *y, const T *x, T *r, int n)                             \
+    {                                                                                          \
+        T by[MAX_LANES], bx[MAX_LANES], br[MAX_LANES];                                         \
+        int i, k;                                                                              \
+        for (i = 0; i < n; i += v->LANES) {                                                    \
+            for (k = 0; k < v->LANES; k++)                                                     \
+                by[k] = y[i + k < n ? i + k : i], bx[k] = x[i + k < n ? i + k : i];            \
+            v->atan2##F(by, bx, br);                                                           \
+            for (k = 0; k < v->LANES && i + k < n; k++)                                        \
+                r[i + k] = br[k];                                                              \
+        }                                                                                      \
+    }                                                                                          \
+    static void eval_sincos##F(const T *x, T *s, T *c, int n)                                  \
+    {                                                                                          \
+        T bx[MAX_LANES], bs[MAX_LANES], bc[MAX_LANES];                                         \
+        int i, k;                                                                              \
+        for (i = 0; i < n; i += v->LANES) {                                                    \
+            for (k = 0; k < v->LANES; k++)                                                     \
+                bx[k] = x[i + k < n ? i + k : i];                                              \
+            v->sincos##F(bx, bs, bc);                                                          \
+            for (k = 0; k < v->LANES && i + k < n; k++)                                        \
+                s[i + k] = bs[k], c[i + k] = bc[k];                                            \
+        }                                                                                      \
     }
-}
-
-static void eval_atan2f(const float *y, const float *x, float *r, int n)
-{
-    float by[MAX_LANES], bx[MAX_LANES], br[MAX_LANES];
-    int i, k;
-    for (i = 0; i < n; i += v->lanesf) {
-        for (k = 0; k < v->lanesf; k++)
-            by[k] = y[i + k < n ? i + k : i], bx[k] = x[i + k < n ? i + k : i];
-        v->atan2f(by, bx, br);
-        for (k = 0; k < v->lanesf && i + k < n; k++)
-            r[i + k] = br[k];
-    }
-}
-
-static void eval_sincos(const double *x, double *s, double *c, int n)
-{
-    double bx[MAX_LANES], bs[MAX_LANES], bc[MAX_LANES];
-    int i, k;
-    for (i = 0; i < n; i += v->lanes) {
-        for (k = 0; k < v->lanes; k++)
-            bx[k] = x[i + k < n ? i + k : i];
-        v->sincos(bx, bs, bc);
-        for (k = 0; k < v->lanes && i + k < n; k++)
-            s[i + k] = bs[k], c[i + k] = bc[k];
-    }
-}
-
-static void eval_sincosf(const float *x, float *s, float *c, int n)
-{
-    float bx[MAX_LANES], bs[MAX_LANES], bc[MAX_LANES];
-    int i, k;
-    for (i = 0; i < n; i += v->lanesf) {
-        for (k = 0; k < v->lanesf; k++)
-            bx[k] = x[i + k < n ? i + k : i];
-        v->sincosf(bx, bs, bc);
-        for (k = 0; k < v->lanesf && i + k < n; k++)
-            s[i + k] = bs[k], c[i + k] = bc[k];
-    }
-}
+EVAL_FNS(, double, lanes)
+EVAL_FNS(f, float, lanesf)
+#undef EVAL_FNS
 
 /* ---- mpmath tables: "label in... out..." with outputs as head and tail --- */
 
