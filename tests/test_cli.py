@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from numpy.lib.recfunctions import structured_to_unstructured
 
 import quatnav as qn
 import quatnav.vn as vn
@@ -59,6 +60,30 @@ def test_convert_csv_npz_parquet(log_file: Path, tmp_path: Path) -> None:
         np.testing.assert_array_equal(got[["qx", "qy", "qz", "qw"]].to_numpy(), q)
         np.testing.assert_allclose(got["c01"], qn.quat_to_dcm(q)[:, 0, 1], rtol=0, atol=0)
         np.testing.assert_array_equal(got["rate_z_rad_s"], ymr["rate_z"])
+
+
+def test_convert_and_plot_packets_with_only_a_dcm(tmp_path: Path) -> None:
+    """--to dcm writes the packets' own DCM; the kind is found without --message."""
+    t, q, _ = simulate.trajectory(2, 50)
+    log = tmp_path / "dcm.bin"
+    log.write_bytes(
+        b"".join(
+            vn.format_binary(
+                {"common.time_startup": round(ti * 1e9), "attitude.dcm": qn.quat_to_dcm(qi)}
+            )
+            for ti, qi in zip(t, q, strict=True)
+        )
+    )
+    (records,) = vn.read(log).messages.values()
+    out = tmp_path / "dcm.csv"
+    assert main(["convert", str(log), "-o", str(out), "--to", "dcm,quat"]) == 0
+    got = pd.read_csv(out)
+    dcm = [f"c{i}{j}" for i in range(3) for j in range(3)]
+    np.testing.assert_array_equal(got[dcm].to_numpy(), structured_to_unstructured(records[dcm]))
+    C = got[dcm].to_numpy().reshape(-1, 3, 3)
+    np.testing.assert_array_equal(got[["qx", "qy", "qz", "qw"]].to_numpy(), qn.dcm_to_quat(C))
+    png = tmp_path / "dcm.png"
+    assert main(["plot", str(log), "-o", str(png)]) == 0 and png.stat().st_size > 10_000
 
 
 def test_convert_radians(log_file: Path, tmp_path: Path) -> None:

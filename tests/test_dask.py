@@ -248,6 +248,22 @@ def test_ten_million_quaternions_on_the_cluster(client: Any) -> None:
 # -- a folder of logs --------------------------------------------------------------------
 
 
+def dcm_packets(trajectory: tuple[np.ndarray, np.ndarray, np.ndarray]) -> bytes:
+    """Binary packets whose attitude is a DCM only: converted, its quaternion and angles
+    are computed from it."""
+    t, q, omega = trajectory
+    return b"".join(
+        vn.format_binary(
+            {
+                "common.time_startup": round(ti * 1e9),
+                "common.angular_rate": w,
+                "attitude.dcm": qn.quat_to_dcm(qi),
+            }
+        )
+        for ti, qi, w in zip(t, q, omega, strict=True)
+    )
+
+
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     """Simulated logs of every kind, and logs that cannot be converted."""
@@ -258,6 +274,7 @@ def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
         "ymr.log": ymr.encode(),
         "qmr.log": simulate.recording(30.0, 40.0, "QMR", seed=2).encode(),
         "binary.bin": simulate.binary_recording(20.0, 50.0, seed=3),
+        "dcm.bin": dcm_packets(simulate.trajectory(10.0, 20.0)),
         "damaged.log": damaged.encode(),
         "both.log": simulate.binary_recording(5.0, 20.0, seed=4)
         + simulate.recording(5.0, 10.0, "YMR", seed=4).encode(),
@@ -296,6 +313,7 @@ def test_convert_logs_on_the_cluster_is_quatnav_convert(
     assert by_name["damaged.log"].rejected_runs > 0 and by_name["damaged.log"].records > 0
     assert by_name["both.log"].message == "binary"  # 100 packets against 50 lines
     assert by_name["binary.bin"].message == "binary"
+    assert by_name["dcm.bin"].records == 200 and by_name["dcm.bin"].error is None
     assert "is empty" in by_name["empty.log"].error
     assert "no such file" in by_name["missing.log"].error
     assert "no VectorNav records with attitude" in by_name["no-attitude.log"].error

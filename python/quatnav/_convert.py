@@ -1,6 +1,10 @@
 """One VectorNav log into columns: the path that ``quatnav convert`` and
 `quatnav.dask.convert_logs` share, so that both write the same columns from the
 same formulas.
+
+A record's own attitude is written as it came: its quaternion, its DCM, its yaw,
+pitch and roll. Only what a record lacks is computed, from its quaternion if it
+has one, else from its DCM, else from its yaw, pitch and roll.
 """
 
 from __future__ import annotations
@@ -21,16 +25,26 @@ __all__ = [
     "attitude_of",
     "choose",
     "convert",
+    "has_attitude",
     "outputs_of",
     "read_log",
     "table",
     "write",
 ]
 
-# the fields that attitude and rate are read from
-QUAT = ("qx", "qy", "qz", "qw")
-YPR = ("yaw", "pitch", "roll")
-RATE = ("rate_x", "rate_y", "rate_z")
+
+def _names(field: str) -> tuple[str, ...]:
+    """The column names `quatnav.vn.read` gives the binary field ``field``."""
+    return tuple(column for column, _unit in vn.BINARY_FIELDS[field])
+
+
+# the fields that attitude and rate are read from, named as the readers name them
+# (ASCII messages use the same names as the binary fields)
+QUAT = _names("common.quaternion")
+YPR = _names("common.yaw_pitch_roll")
+#: The DCM entries ``c00 .. c22``, row by row, of ``v_body = C v_ref``.
+DCM = _names("attitude.dcm")
+RATE = _names("common.angular_rate")
 #: What a conversion can write (``--to`` of ``quatnav convert``).
 OUTPUTS = ("ypr", "quat", "dcm", "rate")
 
@@ -56,13 +70,40 @@ class LogSummary(NamedTuple):
     error: str | None = None  #: why nothing was written
 
 
-def attitude_of(records: np.ndarray) -> np.ndarray | None:
-    """The quaternions [x, y, z, w] of records that carry attitude, else None."""
+def _own(records: np.ndarray, fields: Sequence[str]) -> np.ndarray | None:
+    """The record's own values of ``fields``, stacked on a last axis; None if it lacks one."""
     names = records.dtype.names or ()
-    if all(f in names for f in QUAT):
-        return np.stack([records[f] for f in QUAT], axis=-1)
-    if all(f in names for f in YPR):
-        ypr = np.stack([records[f] for f in YPR], axis=-1)
+    if not all(f in names for f in fields):
+        return None
+    return np.stack([records[f] for f in fields], axis=-1)
+
+
+def _own_dcm(records: np.ndarray) -> np.ndarray | None:
+    """The record's own DCM as (n, 3, 3), ``C[i, j]`` from ``cij``; None if it has none."""
+    C = _own(records, DCM)
+    return None if C is None else C.reshape(-1, 3, 3)
+
+
+def has_attitude(records: np.ndarray) -> bool:
+    """Whether records of this kind carry a quaternion, a DCM or yaw, pitch and roll."""
+    names = records.dtype.names or ()
+    return any(all(f in names for f in fields) for fields in (QUAT, DCM, YPR))
+
+
+def attitude_of(records: np.ndarray) -> np.ndarray | None:
+    """The quaternions [x, y, z, w] of records that carry attitude, else None.
+
+    The record's own quaternion; else that of its DCM (`quatnav.dcm_to_quat`);
+    else that of its yaw, pitch and roll in degrees (`quatnav.ypr_to_quat`).
+    """
+    q = _own(records, QUAT)
+    if q is not None:
+        return q
+    C = _own_dcm(records)
+    if C is not None:
+        return _attitude.dcm_to_quat(C)
+    ypr = _own(records, YPR)
+    if ypr is not None:
         return _attitude.ypr_to_quat(ypr, degrees=True)
     return None
 
@@ -75,7 +116,7 @@ def choose(log: vn.Log, message: str | None) -> str:
                 f"no {message} records (the log has: {', '.join(log.messages) or 'none'})"
             )
         return message
-    kinds = [k for k, a in log.messages.items() if attitude_of(a[:1]) is not None and len(a)]
+    kinds = [k for k, a in log.messages.items() if has_attitude(a) and len(a)]
     if not kinds:
         raise UsageError("no VectorNav records with attitude in the input")
     return max(kinds, key=lambda k: len(log.messages[k]))
@@ -90,18 +131,45 @@ def outputs_of(requested: Sequence[str]) -> list[str]:
 
 
 def table(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[str, np.ndarray]:
-    """Columns for the requested outputs, named with their units."""
+    """Columns for the requested outputs, named with their units.
+
+    Parameters
+    ----------
+    records : numpy structured array
+        Records of one kind, as `quatnav.vn.read` gives them (with ``line``).
+    outputs : sequence of {"ypr", "quat", "dcm", "rate"}
+        The column groups, in the order written.
+    degrees : bool
+        Yaw, pitch and roll in degrees (``yaw_deg``, ...), else radians (``yaw_rad``).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``line``, then per output: ``yaw_deg, pitch_deg, roll_deg``; ``qx, qy, qz, qw``
+        (scalar last); ``c00 .. c22`` (row by row, ``v_body = C v_ref``);
+        ``rate_x_rad_s, rate_y_rad_s, rate_z_rad_s``.
+
+    Notes
+    -----
+    Each output is the record's own values when it carries them, exactly (yaw,
+    pitch and roll as printed, converted to radians only with ``degrees=False``).
+    What it lacks is computed from its quaternion if it has one, else from its DCM,
+    else from its yaw, pitch and roll: the sensor's quaternion and DCM hold its
+    attitude to float32 (about 1e-7), finer than the ASCII angles' 0.001 degrees.
+    """
     q = attitude_of(records)
     if q is None:
         raise UsageError("these records carry no attitude")
+    own_q, own_C, own_ypr = _own(records, QUAT), _own_dcm(records), _own(records, YPR)
     unit = "deg" if degrees else "rad"
     names = records.dtype.names or ()
     cols: dict[str, np.ndarray] = {"line": records["line"]}
     for name in outputs:
         if name == "ypr":
-            if all(f in names for f in YPR):  # as printed, not round-tripped
-                ypr = np.stack([records[f] for f in YPR], axis=-1)
-                ypr = ypr if degrees else np.radians(ypr)
+            if own_ypr is not None:  # as printed, not round-tripped
+                ypr = own_ypr if degrees else np.radians(own_ypr)
+            elif own_q is None and own_C is not None:
+                ypr = _attitude.dcm_to_ypr(own_C, degrees=degrees)
             else:
                 ypr = _attitude.quat_to_ypr(q, degrees=degrees)
             for i, a in enumerate(YPR):
@@ -110,10 +178,9 @@ def table(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[st
             for i, a in enumerate(QUAT):
                 cols[a] = q[:, i]
         elif name == "dcm":
-            C = _attitude.quat_to_dcm(q)
-            for i in range(3):
-                for j in range(3):
-                    cols[f"c{i}{j}"] = C[:, i, j]
+            C = own_C if own_C is not None else _attitude.quat_to_dcm(q)
+            for k, c in enumerate(DCM):
+                cols[c] = C[:, k // 3, k % 3]
         elif name == "rate":
             if not all(f in names for f in RATE):
                 raise UsageError("rate: these records carry no angular rate")

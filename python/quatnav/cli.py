@@ -25,9 +25,9 @@ from ._convert import (
     RATE,
     YPR,
     UsageError,
-    attitude_of,
     choose,
     convert,
+    has_attitude,
     outputs_of,
     table,
 )
@@ -139,7 +139,7 @@ def convert_live(args: argparse.Namespace) -> None:
             if args.message is not None and rec.name != args.message:
                 continue
             records = _as_records(rec.values, rec.line)
-            if attitude_of(records) is None:
+            if not has_attitude(records):
                 continue
             cols = table(records, outputs, degrees=not args.radians)
             if count == 0:
@@ -292,7 +292,10 @@ def parser() -> argparse.ArgumentParser:
     conv.add_argument("log", nargs="?", help="the log file (or --port)")
     conv.add_argument("-o", "--output", required=True, help="OUT.csv, OUT.npz or OUT.parquet")
     conv.add_argument(
-        "--to", default="ypr", help="comma-separated: ypr, quat, dcm, rate (default ypr)"
+        "--to",
+        default="ypr",
+        help="comma-separated: ypr, quat, dcm, rate (default ypr); each the record's own "
+        "values where it carries them, else computed from its quaternion, DCM or ypr",
     )
     conv.add_argument("--radians", action="store_true", help="angles in radians (default degrees)")
     conv.add_argument(

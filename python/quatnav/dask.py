@@ -454,9 +454,10 @@ def convert_logs(
         are refused rather than written over each other.
     to : sequence of {"ypr", "quat", "dcm", "rate"}, default ("ypr", "quat", "rate")
         The columns, as ``--to`` (a comma-separated string works too): yaw, pitch,
-        roll (as printed where the log has them), the quaternion ``qx, qy, qz, qw``
-        (scalar last), the DCM ``c00 .. c22`` (``v_body = C v_ref``), the body rate in
-        rad/s; always also ``line``, each record's line in the log.
+        roll, the quaternion ``qx, qy, qz, qw`` (scalar last), the DCM ``c00 .. c22``
+        (``v_body = C v_ref``), the body rate in rad/s, each the record's own values
+        where it carries them, else computed as ``quatnav convert`` does; always
+        also ``line``, each record's line in the log.
     degrees : bool, default True
         Angles in degrees (``False``: radians, as ``--radians``).
     scheduler : distributed.Client, str or None, default None

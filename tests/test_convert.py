@@ -1,0 +1,248 @@
+"""The conversion of records into columns (quatnav._convert): which source each column
+comes from, checked bit for bit on logs built with vn.format_binary / vn.format_ascii.
+
+The sensor's quaternion, DCM and yaw/pitch/roll are each rounded on their own (float32
+on the wire, 3 or 6 decimals in ASCII), so the columns tell their sources apart.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import quatnav as qn
+import quatnav.vn as vn
+from quatnav._convert import DCM, QUAT, YPR, UsageError, choose, convert, read_log
+
+# what a record's own fields are called (the readers' names)
+OWN = {"quat": QUAT, "dcm": DCM, "ypr": YPR}
+
+
+def attitudes(n: int, seed: int) -> np.ndarray:
+    """n attitudes as quaternions [x, y, z, w], pitch kept off the gimbal lock."""
+    rng = np.random.default_rng(seed)
+    ypr = np.column_stack(
+        [rng.uniform(-180, 180, n), rng.uniform(-80, 80, n), rng.uniform(-180, 180, n)]
+    )
+    return qn.ypr_to_quat(ypr, degrees=True)
+
+
+def binary_log(fields: tuple[str, ...], n: int = 40, seed: int = 1) -> bytes:
+    """n binary packets carrying ``fields`` of the same attitudes, each field rounded to
+    float32 on its own, as the sensor sends them."""
+    values = {
+        "common.yaw_pitch_roll": lambda q: qn.quat_to_ypr(q, degrees=True),
+        "common.quaternion": lambda q: q,
+        "attitude.quaternion": lambda q: q,
+        "attitude.dcm": qn.quat_to_dcm,
+    }
+    packets = []
+    for k, q in enumerate(attitudes(n, seed)):
+        packet = {"common.time_startup": 1_000_000_000 + 10_000_000 * k}
+        packet.update({f: values[f](q) for f in fields})
+        packets.append(vn.format_binary(packet))
+    return b"".join(packets)
+
+
+def ascii_log(message: str, n: int = 40, seed: int = 2) -> bytes:
+    """n lines of ``message`` (QTN or YPR) printed as the sensor prints them."""
+    q = attitudes(n, seed)
+    rows = q if message == "QTN" else qn.quat_to_ypr(q, degrees=True)
+    return "".join(vn.format_ascii(message, row) for row in rows).encode()
+
+
+def own(records: np.ndarray, kind: str) -> np.ndarray | None:
+    """The record's own values of ``kind`` as float64 (the DCM as (n, 3, 3)), else None."""
+    names = records.dtype.names or ()
+    if not all(f in names for f in OWN[kind]):
+        return None
+    v = np.stack([records[f].astype(np.float64) for f in OWN[kind]], axis=-1)
+    return v.reshape(-1, 3, 3) if kind == "dcm" else v
+
+
+def derived(records: np.ndarray, output: str, source: str, degrees: bool) -> np.ndarray:
+    """``output`` computed from the record's own ``source`` (the documented formulas)."""
+    v = own(records, source)
+    if output == "quat":
+        return qn.dcm_to_quat(v) if source == "dcm" else qn.ypr_to_quat(v, degrees=True)
+    if output == "dcm":  # from yaw/pitch/roll through their quaternion, as for ASCII logs
+        q = v if source == "quat" else qn.ypr_to_quat(v, degrees=True)
+        return qn.quat_to_dcm(q)
+    if source == "quat":
+        return qn.quat_to_ypr(v, degrees=degrees)
+    return qn.dcm_to_ypr(v, degrees=degrees)
+
+
+def columns_of(cols: pd.DataFrame, output: str, degrees: bool) -> np.ndarray:
+    if output == "ypr":
+        unit = "deg" if degrees else "rad"
+        return cols[[f"{a}_{unit}" for a in YPR]].to_numpy()
+    got = cols[list(OWN[output])].to_numpy()
+    return got.reshape(-1, 3, 3) if output == "dcm" else got
+
+
+def read_back(path: Path) -> pd.DataFrame:
+    if path.suffix == ".csv":  # the shortest digits that read back exactly
+        return pd.read_csv(path)
+    return pd.DataFrame(dict(np.load(path)))
+
+
+# per record kind, the source of each output: "own" (the record's values) or the field
+# it is computed from
+CASES: dict[str, tuple[Callable[[], bytes], dict[str, str]]] = {
+    "dcm only": (
+        lambda: binary_log(("attitude.dcm",)),
+        {"ypr": "dcm", "quat": "dcm", "dcm": "own"},
+    ),
+    "quat and dcm": (
+        lambda: binary_log(("attitude.quaternion", "attitude.dcm")),
+        {"ypr": "quat", "quat": "own", "dcm": "own"},
+    ),
+    "ypr and dcm": (
+        lambda: binary_log(("common.yaw_pitch_roll", "attitude.dcm")),
+        {"ypr": "own", "quat": "dcm", "dcm": "own"},
+    ),
+    "ypr, quat and dcm": (
+        lambda: binary_log(("common.yaw_pitch_roll", "common.quaternion", "attitude.dcm")),
+        {"ypr": "own", "quat": "own", "dcm": "own"},
+    ),
+    "ypr and quat": (
+        lambda: binary_log(("common.yaw_pitch_roll", "common.quaternion")),
+        {"ypr": "own", "quat": "own", "dcm": "quat"},
+    ),
+    "binary ypr only": (
+        lambda: binary_log(("common.yaw_pitch_roll",)),
+        {"ypr": "own", "quat": "ypr", "dcm": "ypr"},
+    ),
+    "QTN": (lambda: ascii_log("QTN"), {"ypr": "quat", "quat": "own", "dcm": "quat"}),
+    "YPR": (lambda: ascii_log("YPR"), {"ypr": "own", "quat": "ypr", "dcm": "ypr"}),
+}
+
+
+@pytest.mark.parametrize("degrees", [True, False], ids=["deg", "rad"])
+@pytest.mark.parametrize("suffix", [".csv", ".npz"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_convert_columns_come_from_the_records_own_attitude_first(
+    case: str, suffix: str, degrees: bool, tmp_path: Path
+) -> None:
+    build, sources = CASES[case]
+    log = tmp_path / "log.bin"
+    log.write_bytes(build())
+    out = tmp_path / f"out{suffix}"
+    done = convert(log, out, ["ypr", "quat", "dcm"], degrees=degrees)  # kind chosen: the only one
+    records = vn.read(log).messages[done.message]
+    got = read_back(out)
+    assert len(got) == len(records) == 40
+    np.testing.assert_array_equal(got["line"], records["line"])
+    for output, source in sources.items():
+        column = columns_of(got, output, degrees)
+        if source == "own":
+            expected = own(records, output)
+            if output == "ypr" and not degrees:
+                expected = np.radians(expected)
+        else:
+            expected = derived(records, output, source, degrees)
+            # the other sources the record has give other bits: the test tells them apart
+            for other in OWN:
+                if other not in (source, output) and own(records, other) is not None:
+                    assert not np.array_equal(derived(records, output, other, degrees), expected)
+        assert column.dtype == np.float64
+        np.testing.assert_array_equal(column, expected, err_msg=f"{output} from {source}")
+        if source == "own":  # not recomputed from another field
+            for other in OWN:
+                if other != output and own(records, other) is not None:
+                    assert not np.array_equal(column, derived(records, output, other, degrees))
+
+
+def test_convert_dcm_is_the_sensors_not_one_from_ypr(tmp_path: Path) -> None:
+    """Packets with yaw/pitch/roll and the DCM, --to dcm: the packets' DCM, which differs
+    from the DCM of their angles by float32 rounding (up to a few 1e-7)."""
+    log = tmp_path / "ypr-dcm.bin"
+    log.write_bytes(binary_log(("common.yaw_pitch_roll", "attitude.dcm"), n=200, seed=7))
+    out = tmp_path / "dcm.npz"
+    done = convert(log, out, ["dcm"], degrees=True)
+    records = vn.read(log).messages[done.message]
+    got = np.load(out)
+    assert list(got) == ["line", *DCM]
+    for c in DCM:
+        np.testing.assert_array_equal(got[c], records[c])
+        assert got[c].tobytes() == records[c].astype(np.float64).tobytes()
+    from_ypr = derived(records, "dcm", "ypr", True).reshape(-1, 9)
+    written = np.column_stack([got[c] for c in DCM])
+    assert 1e-8 < np.max(np.abs(from_ypr - written)) < 1e-5
+
+
+def test_choose_takes_records_with_only_a_dcm(tmp_path: Path) -> None:
+    log = tmp_path / "mixed.log"
+    dcm_only = binary_log(("attitude.dcm",), n=30)
+    log.write_bytes(dcm_only + ascii_log("YPR", n=20))
+    read = read_log(log)
+    kind = choose(read, None)  # the attitude kind with most records
+    assert len(read.messages[kind]) == 30 and "c00" in read.messages[kind].dtype.names
+    log.write_bytes(dcm_only + ascii_log("YPR", n=31))
+    assert choose(read_log(log), None) == "YPR"
+    log.write_bytes(dcm_only + vn.format_ascii("MAR", [0.0] * 9).encode())
+    assert choose(read_log(log), None) == kind
+
+
+def test_convert_without_attitude_is_refused(tmp_path: Path) -> None:
+    log = tmp_path / "rates.bin"
+    log.write_bytes(vn.format_binary({"common.angular_rate": [0.1, 0.2, 0.3]}))
+    with pytest.raises(UsageError, match="no VectorNav records with attitude"):
+        convert(log, tmp_path / "x.csv", ["quat"], degrees=True)
+
+
+def export_columns(frame: pd.DataFrame, prefix: str, names: list[str]) -> np.ndarray:
+    return frame[[f"{prefix}{n}" for n in names]].to_numpy(np.float64)
+
+
+def test_convert_vn310_export_keeps_the_sensors_dcm(vectornav_dir: Path, tmp_path: Path) -> None:
+    """The VN-310's own yaw/pitch/roll, quaternion and DCM (41 GNSS-rate records, roll
+    near +90 deg), sent again as binary packets: each column is the sensor's value, and
+    what is derived from the sensor's DCM alone agrees with the sensor's own."""
+    path = vectornav_dir / "vn310-binary-export" / "dynamicsize-vn310-gnss.csv"
+    export = pd.read_csv(path)
+    ypr = export_columns(export, "Att::YawPitchRoll::", ["Y [deg]", "P [deg]", "R [deg]"])
+    q = export_columns(export, "Att::Quaternion::", list("xyzw"))  # exported w first
+    C = export_columns(export, "Att::DCM::", [f"{i}-{j}" for i in range(3) for j in range(3)])
+    time = export["Time::TimeStartup [ns]"].to_numpy()
+    sent = {"all": ("attitude.yaw_pitch_roll", "attitude.quaternion", "attitude.dcm")}
+    sent["dcm"] = ("attitude.dcm",)
+    values = {"attitude.yaw_pitch_roll": ypr, "attitude.quaternion": q, "attitude.dcm": C}
+    wire = {f: v.astype(np.float32).astype(np.float64) for f, v in values.items()}
+    for name, fields in sent.items():
+        log = tmp_path / f"{name}.bin"
+        log.write_bytes(
+            b"".join(
+                vn.format_binary(
+                    {
+                        "common.time_startup": int(time[k]),
+                        **{
+                            f: values[f][k].reshape(3, 3) if "dcm" in f else values[f][k]
+                            for f in fields
+                        },
+                    }
+                )
+                for k in range(len(export))
+            )
+        )
+        out = tmp_path / f"{name}.csv"
+        assert convert(log, out, ["ypr", "quat", "dcm"], degrees=True).records == 41
+        got = read_back(out)
+        dcm = got[list(DCM)].to_numpy()
+        np.testing.assert_array_equal(dcm, wire["attitude.dcm"])  # the sensor's, exactly
+        if name == "all":
+            ypr_got = got[[f"{a}_deg" for a in YPR]].to_numpy()
+            np.testing.assert_array_equal(ypr_got, wire["attitude.yaw_pitch_roll"])
+            np.testing.assert_array_equal(got[list(QUAT)].to_numpy(), wire["attitude.quaternion"])
+            from_ypr = qn.quat_to_dcm(qn.ypr_to_quat(wire["attitude.yaw_pitch_roll"], degrees=True))
+            assert 1e-7 < np.max(np.abs(from_ypr.reshape(-1, 9) - dcm)) < 1e-6
+        else:  # from the sensor's DCM alone: the sensor's own quaternion and angles, nearly
+            sensor_q = wire["attitude.quaternion"]
+            assert np.max(qn.angle_between(got[list(QUAT)].to_numpy(), sensor_q)) < 2e-7
+            ypr_got = got[[f"{a}_deg" for a in YPR]].to_numpy()
+            assert np.max(np.abs(ypr_got - wire["attitude.yaw_pitch_roll"])) < 3e-5
