@@ -11,6 +11,7 @@ transposed and quatnav's yaw/pitch/roll is scipy's intrinsic "ZYX" sequence.
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Callable
 from typing import Any
@@ -402,3 +403,30 @@ def quat_property(f: Callable) -> Callable:
     and every named edge case of EDGE_QUATS."""
     f = with_edges("q", EDGE_QUATS)(FAST(f))
     return pytest.mark.parametrize("dtype", DTYPES)(given(q=quats)(f))
+
+
+# --- VectorNav sentences in the shapes real files keep them ----------------------------------
+# (built at test time from the real captures, which never enter the repository)
+
+NMEA_GGA = b"$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n"
+NMEA_RMC = b"$GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W*6A\r\n"
+
+
+def capture_sentences(path: Any) -> list[bytes]:
+    """The complete ``$VN`` sentences of a capture file, without their line ends."""
+    lines = path.read_bytes().splitlines()
+    return [ln for ln in lines if re.fullmatch(rb"\$VN[A-Z]{3},[^*$]*\*[0-9A-F]{2}", ln)]
+
+
+def sentence_values(sentences: list[bytes]) -> np.ndarray:
+    """The numbers printed in each sentence, read by Python (an oracle of the parser)."""
+    return np.array([[float(v) for v in s.split(b"*")[0].split(b",")[1:]] for s in sentences])
+
+
+def csv_cells(sentences: list[bytes], line_end_inside: bool = False) -> bytes:
+    """A spreadsheet or ROS export: one row per sentence, the sentence in a quoted cell
+    (closed right after its checksum, or after the sentence's own CR LF)."""
+    end = b"\r\n" if line_end_inside else b""
+    rows = [b"index,time,raw\n"]
+    rows += [b'%d,%.3f,"%s%s"\n' % (k, 0.05 * k, s, end) for k, s in enumerate(sentences)]
+    return b"".join(rows)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import capture_sentences, csv_cells, sentence_values
 
 import quatnav as qn
 import quatnav.vn as vn
@@ -123,6 +124,28 @@ def test_real_capture_converts(vectornav_dir: Path, tmp_path: Path) -> None:
     got = pd.read_csv(out)
     assert len(got) == 3902
     assert "2 rejected runs" in done.stderr
+
+
+def test_real_capture_in_csv_cells_converts(vectornav_dir: Path, tmp_path: Path) -> None:
+    """A spreadsheet/ROS export with each sentence of log.txt in a quoted cell converts,
+    every record with its printed values; info counts the cells' text as garbage."""
+    sentences = capture_sentences(vectornav_dir / "vn100-rugged-ymr" / "log.txt")
+    path = tmp_path / "export.csv"
+    path.write_bytes(csv_cells(sentences))
+    out = tmp_path / "attitude.csv"
+    done = run_cli("convert", str(path), "-o", str(out), "--to", "ypr,quat")
+    assert done.returncode == 0, done.stderr
+    got = pd.read_csv(out)
+    printed = sentence_values(sentences)
+    np.testing.assert_array_equal(got[["yaw_deg", "pitch_deg", "roll_deg"]], printed[:, :3])
+    np.testing.assert_array_equal(
+        got[["qx", "qy", "qz", "qw"]], qn.ypr_to_quat(printed[:, :3], degrees=True)
+    )
+    assert f"{len(sentences)} YMR records; {len(sentences) + 1} rejected runs" in done.stderr
+    info = run_cli("info", str(path))
+    assert info.returncode == 0, info.stderr
+    assert f"YMR: {len(sentences)} records" in info.stdout
+    assert f"rejected (garbage): {len(sentences) + 1} runs" in info.stdout
 
 
 def test_plot_writes_a_png(log_file: Path, tmp_path: Path) -> None:

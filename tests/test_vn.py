@@ -7,10 +7,13 @@ reported), and their yaw/pitch/roll must survive a trip through quaternions.
 
 from __future__ import annotations
 
+import io
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import NMEA_GGA, NMEA_RMC, capture_sentences, csv_cells, sentence_values
 
 import quatnav as qn
 import quatnav.vn as vn
@@ -61,6 +64,153 @@ def test_real_capture_ypr_round_trip(vectornav_dir: Path, name: str) -> None:
     printed = [float(v) for v in first.split(b"*")[0].split(b",")[1:]]
     row = ymr[0]
     assert [row[f] for f, _ in vn.FIELDS["YMR"]] == printed
+
+
+# --- real-world framing: the real captures in the shapes other programs save them ---------
+
+
+def _ymr_values(log: vn.Log) -> np.ndarray:
+    ymr = log.messages["YMR"]
+    return np.column_stack([ymr[f] for f, _ in vn.FIELDS["YMR"]])
+
+
+def _reasons(log: vn.Log) -> Counter:
+    return Counter(str(r) for r in log.rejected["reason"])
+
+
+def _streamed(data: bytes, chunk_size: int) -> list[vn.Record]:
+    return list(vn.iter_messages(io.BytesIO(data), chunk_size=chunk_size))
+
+
+@pytest.mark.parametrize("line_end_inside", [False, True], ids=["quote-after-checksum", "crlf"])
+def test_real_capture_in_quoted_csv_cells(vectornav_dir: Path, line_end_inside: bool) -> None:
+    """Each sentence of log.txt in a quoted CSV cell: every one comes out with its
+    printed values, and the cells' other text is one garbage run between sentences."""
+    sentences = capture_sentences(capture(vectornav_dir, "log.txt"))
+    data = csv_cells(sentences, line_end_inside)
+    log = vn.read(data)
+    assert len(sentences) == CAPTURES["log.txt"]
+    np.testing.assert_array_equal(_ymr_values(log), sentence_values(sentences))
+    assert _reasons(log) == {"garbage": len(sentences) + 1}
+    rows = 2 if line_end_inside else 1  # lines per row
+    assert list(log.messages["YMR"]["line"]) == list(range(2, rows * len(sentences) + 2, rows))
+    assert sum(log.rejected["length"]) + sum(len(s) for s in sentences) + (
+        2 * len(sentences) if line_end_inside else 0
+    ) == len(data)
+
+
+def test_real_capture_without_final_line_end(vectornav_dir: Path) -> None:
+    """A file that ends right after a checksum: its last sentence is complete, also
+    for a live stream, where the parser learns only at the end that nothing follows."""
+    data = capture(vectornav_dir, "log.txt").read_bytes().rstrip(b"\r\n")
+    sentences = capture_sentences(capture(vectornav_dir, "log.txt"))
+    log = vn.read(data)
+    assert len(log.rejected) == 0
+    np.testing.assert_array_equal(_ymr_values(log), sentence_values(sentences))
+    for chunk_size in (1, 100, len(data)):
+        records = _streamed(data, chunk_size)
+        assert [r.kind for r in records] == ["ascii"] * len(sentences)
+        assert records[-1].values["rate_z"] == sentence_values(sentences[-1:])[0, -1]
+
+
+def test_real_capture_with_nmea_interleaved(vectornav_dir: Path) -> None:
+    """A GPS receiver's $GPGGA and $GPRMC (good checksums) after every fourth sentence:
+    reported as foreign, one run each; a GGA with a wrong checksum is a bad checksum."""
+    sentences = capture_sentences(capture(vectornav_dir, "log.txt"))
+    parts = []
+    for k, s in enumerate(sentences):
+        parts.append(s + b"\r\n")
+        if k % 4 == 0:
+            parts += [NMEA_GGA, NMEA_RMC]
+    parts.append(NMEA_GGA.replace(b"*47", b"*46"))
+    log = vn.read(b"".join(parts))
+    np.testing.assert_array_equal(_ymr_values(log), sentence_values(sentences))
+    foreign = 2 * len(sentences[::4])
+    assert _reasons(log) == {"foreign sentence": foreign, "bad checksum": 1}
+    assert set(log.rejected["length"][:-1]) == {len(NMEA_GGA), len(NMEA_RMC)}
+
+
+def test_real_capture_after_logger_text(vectornav_dir: Path) -> None:
+    """A logger's own text before each sentence (a timestamp, a note now and then),
+    and sentences spliced where bytes were lost across a line end: every intact
+    sentence with its values, one garbage run per gap, each splice a bad checksum."""
+    sentences = capture_sentences(capture(vectornav_dir, "0513test.txt"))
+    parts, kept, spliced = [b"# serial log opened, 115200 8N1\n"], [], 0
+    k = 0
+    while k < len(sentences):
+        s = sentences[k]
+        if k % 10 == 5 and k + 1 < len(sentences):
+            joined = s[:40] + sentences[k + 1][40:]
+            if vn.read(joined).rejected["reason"].tolist() == ["bad checksum"]:
+                parts.append(b"[%09.3f] rx: %s\r\n" % (0.05 * k, joined))
+                spliced += 1
+                k += 2
+                continue
+        parts.append(b"[%09.3f] rx: %s\r\n" % (0.05 * k, s))
+        kept.append(s)
+        k += 1
+    log = vn.read(b"".join(parts))
+    np.testing.assert_array_equal(_ymr_values(log), sentence_values(kept))
+    assert spliced > 300
+    assert _reasons(log) == {"garbage": len(kept) + spliced, "bad checksum": spliced}
+
+
+def test_real_capture_framing_is_independent_of_threads_and_chunks(
+    vectornav_dir: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """CSV cells of 0513test.txt, 1.7 MB: the threads and the chunks (which fall
+    inside cells and sentences) give byte for byte one thread's result."""
+    data = csv_cells(capture_sentences(capture(vectornav_dir, "0513test.txt"))) * 3
+    one = vn.read(data, threads=1)
+    assert len(one.messages["YMR"]) == 3 * CAPTURES["0513test.txt"]
+    _same(vn.read(data, threads=2), one)
+    monkeypatch.setattr(vn, "_CHUNK", 300_001)
+    _same(vn.read(data, threads=2), one)
+    _same(vn.read(data, threads=1), one)
+
+
+@pytest.mark.parametrize(
+    ("checksum", "after", "records", "reasons"),
+    [
+        ("xor", b"", 1, {}),
+        ("xor", b"\r\n", 1, {}),
+        ("xor", b'"', 1, {"garbage": 1}),
+        ("xor", b",x", 1, {"garbage": 1}),
+        ("xor", b"\t", 1, {"garbage": 1}),
+        ("xor", b" ", 1, {"garbage": 1}),
+        ("xor", b"\0", 1, {"garbage": 1}),
+        ("xor", b"A", 0, {"truncated": 1}),  # *HHH: no checksum field has three digits
+        ("xor", b"AB", 0, {"bad checksum": 1}),  # *HHHH: a CRC-16, not this one
+        ("crc", b"", 1, {}),
+        ("crc", b'"', 1, {"garbage": 1}),
+        ("crc", b"A", 0, {"truncated": 1}),  # *HHHHH
+    ],
+)
+def test_sentence_ends_with_its_checksum_field(
+    checksum: str, after: bytes, records: int, reasons: dict[str, int]
+) -> None:
+    """A sentence is complete after its checksum field, whatever byte follows, unless
+    that byte could continue the field; the same for a live stream fed byte by byte."""
+    data = vn.format_ascii("YPR", [10.0, -2.5, 0.25], checksum).encode().rstrip() + after
+    log = vn.read(data)
+    assert len(log.messages.get("YPR", ())) == records
+    assert _reasons(log) == reasons
+    assert _streamed(data, 1)[0].kind == ("ascii" if records else "rejected")
+
+
+def test_foreign_and_bad_checksum_are_told_apart() -> None:
+    gga_bad = NMEA_GGA.replace(b"*47", b"*46")
+    spliced = b"$,+010.071,+000.278,-002.026*60\r\n"  # the header lost
+    ypr = vn.format_ascii("YPR", [1.0, 2.0, 3.0]).encode()
+    log = vn.read(NMEA_GGA + ypr + NMEA_RMC + gga_bad + spliced + b"$PGRME,15.0,M,45.0,M,25.0,M*1C")
+    assert list(log.rejected["reason"]) == [
+        "foreign sentence",
+        "foreign sentence",
+        "bad checksum",
+        "bad checksum",
+        "foreign sentence",
+    ]
+    assert len(log.messages["YPR"]) == 1
 
 
 @pytest.mark.parametrize("message", [*vn.FIELDS, "RRG8", "RRG9", "RRG15", "RRG27"])
@@ -337,6 +487,7 @@ def test_reasons_are_the_core_reasons_and_all_are_emitted() -> None:
         good.replace(good[-4:-2], "XX"),  # checksums off, not allowed
         _with_xor("VNYPX,1,2,3"),  # unknown
         _with_xor("VNYPR,1,2"),  # malformed: too few values
+        _with_xor("GPGSA,A,3,80,71,73,79,69,,,,,,,,1.83,1.09,1.47"),  # foreign
         "junk",  # garbage
         good[:12],  # truncated by the end of the stream
     ]

@@ -5,8 +5,11 @@
  * rest is the stream. Beyond memory safety it checks the accounting: events
  * tile the stream exactly, each accepted ASCII event re-parses to the same
  * message, each accepted binary packet of decodable fields is written back
- * byte for byte from its values, and the same events come out whatever the
- * chunk size.
+ * byte for byte from its values, a sentence ends where its checksum field
+ * does (the next byte cannot continue it), a rejected sentence is rejected
+ * for the reason it has alone, and the same events come out whatever the
+ * chunk size, and from a fresh parser started where an event ends (what the
+ * threads of the binding rely on: vn_parallel.c).
  */
 #include "quatnav_vn.h"
 
@@ -46,8 +49,33 @@ static void rewrite(const unsigned char *packet, size_t n)
         abort();
 }
 
-/* runs data through the parser; returns the number of events, aborts on a broken invariant */
-static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned long long *digest)
+typedef struct {
+    unsigned long long offset;
+    size_t length;
+    int kind, reason;
+} event_row;
+
+#define MAX_ROWS 4096
+static event_row rows_all[MAX_ROWS], rows_from[MAX_ROWS];
+
+static int checksum_byte(unsigned char c)
+{
+    return (c >= '0' && c <= '9') || (c >= 'A' && c <= 'F') || (c >= 'a' && c <= 'f') || c == 'X';
+}
+
+/* the event's sentence without its line end */
+static size_t sentence_length(const qn_vn_event *ev)
+{
+    size_t len = ev->length;
+    while (len > 0 && (ev->bytes[len - 1] == '\r' || ev->bytes[len - 1] == '\n'))
+        len--;
+    return len;
+}
+
+/* runs data through the parser; returns the number of events (the first
+ * MAX_ROWS in rows), aborts on a broken invariant */
+static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned long long *digest,
+                  event_row *rows)
 {
     qn_vn_event ev;
     size_t pos = 0, events = 0;
@@ -65,13 +93,27 @@ static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned lo
                 abort();
             if (ev.kind == QN_VN_EVENT_ASCII) {
                 qn_vn_ascii again;
-                size_t len = ev.length;
-                while (len > 0 && (ev.bytes[len - 1] == '\r' || ev.bytes[len - 1] == '\n'))
-                    len--;
+                size_t len = sentence_length(&ev);
                 if (qn_vn_parse_ascii((const char *)ev.bytes, len, QN_VN_ALLOW_NO_CHECKSUM,
                                       &again) != QN_VN_OK ||
-                    again.n != ev.ascii.n)
+                    again.n != ev.ascii.n ||
+                    (ev.offset + len < n && checksum_byte(data[ev.offset + len])))
                     abort();
+            }
+            if (ev.kind == QN_VN_EVENT_REJECTED &&
+                (ev.reason == QN_VN_BAD_CHECKSUM || ev.reason == QN_VN_NO_CHECKSUM ||
+                 ev.reason == QN_VN_UNKNOWN || ev.reason == QN_VN_FOREIGN) &&
+                ev.bytes[0] == '$') {
+                qn_vn_ascii again;
+                if (qn_vn_parse_ascii((const char *)ev.bytes, sentence_length(&ev),
+                                      QN_VN_ALLOW_NO_CHECKSUM, &again) != (qn_vn_status)ev.reason)
+                    abort();
+            }
+            if (rows != NULL && events < MAX_ROWS) {
+                rows[events].offset = ev.offset;
+                rows[events].length = ev.length;
+                rows[events].kind = (int)ev.kind;
+                rows[events].reason = ev.reason;
             }
             if (ev.kind == QN_VN_EVENT_BINARY)
                 rewrite(ev.bytes, ev.length);
@@ -91,13 +133,25 @@ static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned lo
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     unsigned long long a, b;
-    size_t chunk;
+    size_t chunk, all;
     if (size == 0)
         return 0;
     chunk = 1 + data[0] % 64;
-    run(data + 1, size - 1, chunk, &a);
-    run(data + 1, size - 1, size, &b);
+    run(data + 1, size - 1, chunk, &a, NULL);
+    all = run(data + 1, size - 1, size, &b, rows_all);
     if (a != b) /* the chunking must not change the events */
         abort();
+    if (all >= 2 && all <= MAX_ROWS) { /* a fresh parser from the end of the middle event */
+        const size_t e = all / 2 - 1, from = (size_t)(rows_all[e].offset + rows_all[e].length);
+        size_t k, rest = run(data + 1 + from, size - 1 - from, chunk, &b, rows_from);
+        if (rest != all - e - 1)
+            abort();
+        for (k = 0; k < rest; k++)
+            if (rows_from[k].offset + from != rows_all[e + 1 + k].offset ||
+                rows_from[k].length != rows_all[e + 1 + k].length ||
+                rows_from[k].kind != rows_all[e + 1 + k].kind ||
+                rows_from[k].reason != rows_all[e + 1 + k].reason)
+                abort();
+    }
     return 0;
 }

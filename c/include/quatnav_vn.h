@@ -47,7 +47,8 @@ typedef enum {
     QN_VN_BAD_CHECKSUM, /* checksum present and wrong */
     QN_VN_NO_CHECKSUM,  /* "*XX": checksums off, and the caller does not allow that */
     QN_VN_MALFORMED,    /* not the message's field count, or a field that is no number */
-    QN_VN_UNKNOWN       /* a header (or register) this parser does not know */
+    QN_VN_UNKNOWN,      /* a header (or register) this parser does not know */
+    QN_VN_FOREIGN       /* another talker's sentence, checksum good: "$GPGGA,...*47" */
 } qn_vn_status;
 
 #define QN_VN_MAX_FIELDS 16
@@ -65,9 +66,12 @@ typedef struct {
 /* flags of qn_vn_parse_ascii */
 #define QN_VN_ALLOW_NO_CHECKSUM 1u /* accept "*XX" */
 
-/* Parses one ASCII message: text[0..n-1] from '$' up to (not including) the
- * line end. Returns QN_VN_OK and fills *msg, or the reason for rejecting it.
- * Fields are split on commas, so field widths may vary. */
+/* Parses one ASCII message: text[0..n-1] from '$' to the end of its checksum
+ * field (the line end not included). Returns QN_VN_OK and fills *msg, or the
+ * reason for rejecting it. The checksum is checked first, so a well-formed
+ * checksum that does not match is QN_VN_BAD_CHECKSUM whatever the rest; then
+ * a sentence of another talker ("$GPGGA") is QN_VN_FOREIGN. Fields are split
+ * on commas, so field widths may vary. */
 qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn_ascii *msg);
 
 /* The number of values of a message type (QN_VN_INS: 15), and its header
@@ -92,9 +96,13 @@ const qn_vn_message_info *qn_vn_ascii_messages(size_t *n);
  * Every byte of the stream ends up in exactly one event: an accepted record,
  * or a rejected run with its reason. A candidate that fails is rejected only
  * up to the next byte that could start a record inside it ('$' or 0xFA), so a
- * valid record after a corrupted or cut one is never lost. Line ends (CR, LF)
- * right after a record belong to it. The state is a fixed buffer: no
- * allocation, bounded memory. */
+ * valid record after a corrupted or cut one is never lost. An ASCII sentence
+ * ends with its checksum field, whatever byte follows that cannot continue
+ * the field (a quote, a comma, a space, a NUL, the end of the stream), so
+ * sentences inside CSV cells or a logger's text are found, and the last one
+ * of a stream is complete at qn_vn_finish; "*HH" followed by two more hex
+ * digits is read as a "*HHHH". Line ends (CR, LF) right after a record
+ * belong to it. The state is a fixed buffer: no allocation, bounded memory. */
 
 #define QN_VN_MAX_ASCII 512  /* longest ASCII line accepted */
 #define QN_VN_BUFFER 1024    /* bytes held; > the longest record */
@@ -149,8 +157,9 @@ size_t qn_vn_push(qn_vn_stream *s, const unsigned char *data, size_t n);
  * needed to decide. */
 int qn_vn_next(qn_vn_stream *s, qn_vn_event *ev);
 
-/* The end of the stream: after it, qn_vn_next reports what is held (an
- * unfinished record as truncated) until it returns 0. */
+/* The end of the stream: after it, qn_vn_next reports what is held (a
+ * sentence complete up to its checksum as a record, an unfinished record as
+ * truncated) until it returns 0. */
 void qn_vn_finish(qn_vn_stream *s);
 
 /* The groups of a binary packet, by bit of its group byte. */

@@ -7,31 +7,44 @@
 
 #define INS_STATUS_FIELD 2 /* $VNINS prints its status word in hex */
 
-qn_vn_status qn_vn_parse_line(const char *text, size_t n, size_t star, unsigned x, unsigned flags,
-                               qn_vn_ascii *msg)
+/* Whether the body s[0..n) of a sentence whose checksum verified starts with
+ * another talker's header: NMEA's address field (talker and sentence type,
+ * "GPGGA", or a proprietary "PGRME"), 2 or more upper-case letters and digits
+ * up to the first comma or the end. */
+static int is_talker(const char *s, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n && s[i] != ','; i++)
+        if (!((s[i] >= 'A' && s[i] <= 'Z') || (s[i] >= '0' && s[i] <= '9')))
+            return 0;
+    return i >= 2 && s[0] >= 'A' && s[0] <= 'Z';
+}
+
+/* The checksum of the sentence text[0..n) with its '*' at star and x the XOR
+ * of the bytes between: 2 hex digits (XOR), 4 (CRC-16) or XX (off). */
+static qn_vn_status verify(const char *text, size_t n, size_t star, unsigned x, unsigned flags)
+{
+    unsigned long given;
+    if (n - star - 1 == 2 && text[star + 1] == 'X' && text[star + 2] == 'X')
+        return flags & QN_VN_ALLOW_NO_CHECKSUM ? QN_VN_OK : QN_VN_NO_CHECKSUM;
+    if (!qn_vn_parse_hex(text + star + 1, n - star - 1, &given))
+        return QN_VN_MALFORMED;
+    if (n - star - 1 == 2)
+        return given == x ? QN_VN_OK : QN_VN_BAD_CHECKSUM;
+    if (n - star - 1 == 4)
+        return given == qn_vn_crc16((const unsigned char *)text + 1, star - 1) ? QN_VN_OK
+                                                                                : QN_VN_BAD_CHECKSUM;
+    return QN_VN_MALFORMED;
+}
+
+/* The header and fields of a VectorNav sentence whose checksum verified. */
+static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg)
 {
     const qn_vn_message_info *spec;
     const char *p, *q, *const end = text + star;
     size_t i;
-    unsigned long given, h, reg = 0;
+    unsigned long h, reg = 0;
     int is_register, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
-    if (n < 7 || text[0] != '$' || text[1] != 'V' || text[2] != 'N' || star == n)
-        return QN_VN_MALFORMED;
-    /* the checksum: 2 hex digits (XOR), 4 (CRC-16) or XX (off) */
-    if (n - star - 1 == 2 && text[star + 1] == 'X' && text[star + 2] == 'X') {
-        if (!(flags & QN_VN_ALLOW_NO_CHECKSUM))
-            return QN_VN_NO_CHECKSUM;
-    } else if (!qn_vn_parse_hex(text + star + 1, n - star - 1, &given)) {
-        return QN_VN_MALFORMED;
-    } else if (n - star - 1 == 2) {
-        if (given != x)
-            return QN_VN_BAD_CHECKSUM;
-    } else if (n - star - 1 == 4) {
-        if (given != qn_vn_crc16((const unsigned char *)text + 1, star - 1))
-            return QN_VN_BAD_CHECKSUM;
-    } else {
-        return QN_VN_MALFORMED;
-    }
     /* the header ends at the first comma */
     for (i = 3; i < star && text[i] != ','; i++)
         ;
@@ -92,6 +105,23 @@ qn_vn_status qn_vn_parse_line(const char *text, size_t n, size_t star, unsigned 
     msg->type = spec->type;
     msg->reg = (int)reg;
     return QN_VN_OK;
+}
+
+/* The checksum first, for any talker: a well-formed one that does not match
+ * says the bytes were damaged, whatever else is wrong with them; then whose
+ * sentence it is. */
+qn_vn_status qn_vn_parse_line(const char *text, size_t n, size_t star, unsigned x, unsigned flags,
+                               qn_vn_ascii *msg)
+{
+    qn_vn_status status;
+    if (n == 0 || text[0] != '$' || star == n)
+        return QN_VN_MALFORMED;
+    status = verify(text, n, star, x, flags);
+    if (status != QN_VN_OK)
+        return status;
+    if (star < 3 || text[1] != 'V' || text[2] != 'N')
+        return is_talker(text + 1, star - 1) ? QN_VN_FOREIGN : QN_VN_MALFORMED;
+    return parse_fields(text, star, msg);
 }
 
 qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn_ascii *msg)

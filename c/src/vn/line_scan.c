@@ -1,6 +1,6 @@
 /*
- * line_scan.c — where an ASCII line ends and the XOR of its bytes, found in
- * one pass: 16 bytes at a time with SSE2, 8 at a time in portable C.
+ * line_scan.c — where an ASCII sentence ends and the XOR of its bytes, found
+ * in one pass: 16 bytes at a time with SSE2, 8 at a time in portable C.
  */
 #include "vn_private.h"
 
@@ -75,7 +75,15 @@ static size_t scan_words(const unsigned char *text, size_t n, unsigned long long
 }
 #endif
 
-/* The line is read once for its end and its checksum, mostly a word at a time. */
+/* what can continue a checksum field: a hex digit, or the X of "*XX" */
+static int checksum_byte(unsigned char c)
+{
+    return (c >= '0' && c <= '9') || (c >= 'A' && c <= 'F') || (c >= 'a' && c <= 'f') || c == 'X';
+}
+
+/* The sentence is read once for its end and its checksum, mostly a word at a
+ * time. It ends with its checksum field, whatever follows (a quote, a comma,
+ * a line end), so that a sentence inside other text is found. */
 size_t qn_vn_scan_line(const unsigned char *text, size_t n, size_t *star, unsigned *x)
 {
     unsigned long long acc;
@@ -83,8 +91,9 @@ size_t qn_vn_scan_line(const unsigned char *text, size_t n, size_t *star, unsign
     for (; i < n && line_byte(text[i]) && text[i] != '*'; i++)
         acc ^= text[i];
     *star = i;
-    for (; i < n && line_byte(text[i]); i++) /* the checksum after the '*' */
-        ;
+    if (i < n && text[i] == '*')
+        for (i++; i < n && checksum_byte(text[i]); i++)
+            ;
     acc ^= acc >> 32;
     acc ^= acc >> 16;
     acc ^= acc >> 8;

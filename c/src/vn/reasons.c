@@ -9,6 +9,7 @@ static const qn_vn_reason_info reasons[] = {
     {QN_VN_NO_CHECKSUM, "checksum off (*XX) not allowed"},
     {QN_VN_MALFORMED, "malformed"},
     {QN_VN_UNKNOWN, "unknown message or register"},
+    {QN_VN_FOREIGN, "foreign sentence"},
     {QN_VN_GARBAGE, "garbage"},
     {QN_VN_TRUNCATED, "truncated"},
 };

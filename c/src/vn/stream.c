@@ -101,23 +101,35 @@ static size_t line_end(const qn_vn_stream *s, size_t i)
     return k - i;
 }
 
+/*
+ * An ASCII sentence: '$', its body up to '*', and the checksum field. A
+ * sentence with a checksum field of a valid form (2 or 4 hex digits, or XX)
+ * is decided on whatever byte follows the field, since that byte (a quote, a
+ * comma, a space, a NUL) cannot continue it: so sentences kept inside CSV
+ * cells or other text are found, and one that ends the stream is complete.
+ * The line end right after it belongs to it. A candidate without such a
+ * field is malformed when a line end stops it, else truncated (cut by the
+ * next record, another byte or the end of the stream).
+ */
 static int next_ascii(qn_vn_stream *s, qn_vn_event *ev)
 {
     const size_t a = s->start, held = s->end - a;
-    size_t i, eol, star;
+    size_t i, eol, star, field;
     unsigned x;
     qn_vn_status status;
     i = a + qn_vn_scan_line(s->buf + a, held < QN_VN_MAX_ASCII ? held : QN_VN_MAX_ASCII, &star, &x);
     if (i - a >= QN_VN_MAX_ASCII)
         return emit(s, ev, QN_VN_EVENT_REJECTED, QN_VN_MALFORMED, next_start(s, a + 1, i) - a, 0);
     if (i == s->end && more_may_come(s))
-        return 0; /* the line may go on */
-    if (i == s->end || (s->buf[i] != '\r' && s->buf[i] != '\n'))
+        return 0; /* the sentence or its checksum field may go on */
+    star += a;
+    field = star < i ? i - star - 1 : 0;
+    if (field != 2 && field != 4 && (i == s->end || (s->buf[i] != '\r' && s->buf[i] != '\n')))
         return emit(s, ev, QN_VN_EVENT_REJECTED, QN_VN_TRUNCATED, i - a, 0);
     eol = line_end(s, i);
     if (i + eol == s->end && more_may_come(s))
         return 0; /* more of the line end may come */
-    status = qn_vn_parse_line((const char *)s->buf + a, i - a, star, x, s->flags, &ev->ascii);
+    status = qn_vn_parse_line((const char *)s->buf + a, i - a, star - a, x, s->flags, &ev->ascii);
     if (status == QN_VN_OK)
         return emit(s, ev, QN_VN_EVENT_ASCII, 0, i - a + eol, i - a);
     return emit(s, ev, QN_VN_EVENT_REJECTED, (int)status, i - a + eol, i - a);

@@ -76,10 +76,13 @@ static inline const char *qn_vn_parse_number(const char *s, const char *end, dou
 
 /* ---- the line scan (line_scan.c) ---- */
 
-/* How far a line from text[0] == '$' can go in text[0..n): the index of the
- * first byte that cannot be in it (a control byte, a byte above '~' or another
- * '$'), or n. *star is the first '*' before that (or that index), and *x the
- * XOR of the bytes text[1..star). */
+/* How far a sentence from text[0] == '$' can go in text[0..n): its body runs
+ * up to the first '*' or the first byte that cannot be in a line (a control
+ * byte, a byte above '~' or another '$'); *star is the index where it stops
+ * and *x the XOR of the bytes text[1..star). At a '*' the checksum field
+ * follows, the bytes that can be in one (hex digits and 'X'): the index after
+ * them is returned, whatever comes next. Without a '*', *star is returned (or
+ * n). So a '*' was found when *star is below the index returned. */
 size_t qn_vn_scan_line(const unsigned char *text, size_t n, size_t *star, unsigned *x);
 
 /* ---- ASCII messages (messages.c, ascii.c) ---- */

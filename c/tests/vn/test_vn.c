@@ -1,10 +1,12 @@
 /*
  * test_vn.c — tests of the VectorNav protocol code (c/src/vn/): checksums
  * against known values, ASCII messages from the manual, the protocol's
- * tables, binary packets, corrupted streams and, when a path is given as
- * argv[1], every line of the real VN-100 captures in vn100-rugged-ymr/ (the
- * cut first and last lines of 0513test.txt rejected), whose yaw, pitch and
- * roll go to a quaternion and back to the printed values.
+ * tables, binary packets, corrupted streams, where a sentence ends and why
+ * one is rejected and, when a path is given as argv[1], every line of the
+ * real VN-100 captures in vn100-rugged-ymr/ (the cut first and last lines of
+ * 0513test.txt rejected), whose yaw, pitch and roll go to a quaternion and
+ * back to the printed values, and log.txt in the shapes real files have (CSV
+ * cells, no last line end, NMEA between, a logger's text, splices).
  */
 #include "quatnav.h"
 #include "quatnav_vn.h"
@@ -125,15 +127,18 @@ static void test_ascii(void)
           "exponents and bare fractions");
 }
 
-/* Feeds data[0..n) in chunks of the given size; counts events and checks that
- * they tile the stream exactly. */
+/* Feeds data[0..n) in chunks of the given size; counts events (the rejected
+ * runs also by reason) and checks that they tile the stream exactly. The
+ * accepted ASCII messages go to msgs[0..max) when msgs is given. */
 typedef struct {
     int accepted, rejected;
+    int runs[QN_VN_TRUNCATED + 1]; /* by reason */
     unsigned long long covered;
     unsigned long long first_reject_offset, last_reject_offset;
 } tally;
 
-static tally stream_through(const unsigned char *data, size_t n, size_t chunk)
+static tally stream_through(const unsigned char *data, size_t n, size_t chunk, qn_vn_ascii *msgs,
+                            int max)
 {
     static qn_vn_stream st;
     qn_vn_event ev;
@@ -154,8 +159,11 @@ static tally stream_through(const unsigned char *data, size_t n, size_t chunk)
                   "an event's bytes are the stream's");
             t.covered += ev.length;
             if (ev.kind == QN_VN_EVENT_ASCII) {
+                if (msgs != NULL && t.accepted < max)
+                    msgs[t.accepted] = ev.ascii;
                 t.accepted++;
             } else {
+                t.runs[ev.reason]++;
                 if (t.rejected == 0)
                     t.first_reject_offset = ev.offset;
                 t.last_reject_offset = ev.offset;
@@ -173,7 +181,7 @@ static tally stream_through(const unsigned char *data, size_t n, size_t chunk)
 static void test_tables(void)
 {
     const int codes[] = {QN_VN_BAD_CHECKSUM, QN_VN_NO_CHECKSUM, QN_VN_MALFORMED, QN_VN_UNKNOWN,
-                         QN_VN_GARBAGE, QN_VN_TRUNCATED};
+                         QN_VN_FOREIGN,      QN_VN_GARBAGE,     QN_VN_TRUNCATED};
     size_t n, k, j;
     const qn_vn_message_info *m = qn_vn_ascii_messages(&n);
     const qn_vn_reason_info *r;
@@ -193,7 +201,7 @@ static void test_tables(void)
               "each message of the table parses with its number of values");
     }
     r = qn_vn_reasons(&n);
-    CHECK(n == sizeof codes / sizeof codes[0], "six reasons");
+    CHECK(n == sizeof codes / sizeof codes[0], "seven reasons");
     for (k = 0; k < n; k++) {
         CHECK(r[k].code == codes[k] && qn_vn_reason_name(codes[k]) == r[k].name,
               "each reason code has its name");
@@ -249,7 +257,7 @@ static void test_capture(const char *dir, const char *name, int expect_cut)
         n = f ? fread(bytes, 1, sizeof bytes, f) : 0;
         if (f)
             fclose(f);
-        t = stream_through(bytes, n, 1);
+        t = stream_through(bytes, n, 1, NULL, 0);
         CHECK(t.accepted == accepted && t.rejected == rejected, "the stream agrees with the lines");
         if (expect_cut)
             CHECK(t.first_reject_offset == 0 && t.last_reject_offset > 0,
@@ -338,12 +346,187 @@ static void test_corruption(void)
     {
         size_t chunks[] = {1, 3, 64, 1000, sizeof stream};
         unsigned c;
-        tally ref = stream_through(stream, n, sizeof stream);
+        tally ref = stream_through(stream, n, sizeof stream, NULL, 0);
         for (c = 0; c < sizeof chunks / sizeof chunks[0]; c++) {
-            tally t = stream_through(stream, n, chunks[c]);
+            tally t = stream_through(stream, n, chunks[c], NULL, 0);
             CHECK(t.accepted == ref.accepted && t.rejected == ref.rejected,
                   "the same events whatever the chunk size");
         }
+    }
+}
+
+/* The stream's events for data[0..n), in chunks of 1, 61 and all bytes: the
+ * accepted messages are exactly ref[want[0..m)] (every value equal) and the
+ * rejected runs are runs[reason] of each reason, whatever the chunking. */
+static tally check_framed(const char *what, const unsigned char *data, size_t n,
+                          const qn_vn_ascii *ref, const int *want, int m, const int *runs)
+{
+    static qn_vn_ascii got[4096];
+    const size_t chunks[] = {1, 61, 0};
+    unsigned c;
+    tally t;
+    for (c = 0; c < sizeof chunks / sizeof chunks[0]; c++) {
+        int k, r, same, counted = 1;
+        t = stream_through(data, n, chunks[c] ? chunks[c] : n + 1, got, 4096);
+        same = t.accepted == m;
+        for (k = 0; same && k < m; k++)
+            same = got[k].type == ref[want[k]].type && got[k].n == ref[want[k]].n &&
+                   memcmp(got[k].v, ref[want[k]].v, sizeof got[k].v[0] * (size_t)got[k].n) == 0;
+        for (r = 0; r <= QN_VN_TRUNCATED; r++)
+            counted &= t.runs[r] == runs[r];
+        CHECK(same, what);
+        CHECK(counted, what);
+    }
+    return t;
+}
+
+/* Where a sentence ends: right after its checksum field, whatever follows,
+ * unless that byte could continue the field ("*60" then "AB" is a "*60AB");
+ * and the reasons of what is not accepted, from the manual's YPR line (A6). */
+static void test_framing(void)
+{
+    static const struct {
+        const char *after;
+        size_t len;
+        int accepted, reason, garbage; /* the reason of a rejected sentence (or 0), garbage runs */
+    } cases[] = {
+        {"", 0, 1, 0, 0},     {"\r\n", 2, 1, 0, 0}, {"\"", 1, 1, 0, 1},   {",", 1, 1, 0, 1},
+        {"\t", 1, 1, 0, 1},   {" ", 1, 1, 0, 1},     {"\0", 1, 1, 0, 1},   {"G", 1, 1, 0, 1},
+        {"\"\r\n", 3, 1, 0, 1},
+        {"A\"", 2, 0, QN_VN_TRUNCATED, 1}, /* "*60A": no checksum field has 3 digits */
+        {"X", 1, 0, QN_VN_TRUNCATED, 0},
+        {"AB\"", 3, 0, QN_VN_BAD_CHECKSUM, 1}, /* "*60AB": a CRC-16, and not this one */
+    };
+    const char *a6 = "$VNYPR,+010.071,+000.278,-002.026*60";
+    const char *gga = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47";
+    const char *rmc = "$GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W*6A";
+    unsigned char data[128];
+    qn_vn_ascii m;
+    unsigned k;
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        size_t n = strlen(a6);
+        char what[96];
+        int runs[QN_VN_TRUNCATED + 1] = {0}, want = 0;
+        memcpy(data, a6, n);
+        memcpy(data + n, cases[k].after, cases[k].len);
+        if (cases[k].reason)
+            runs[cases[k].reason] = 1;
+        runs[QN_VN_GARBAGE] = cases[k].garbage;
+        sprintf(what, "A6 followed by %u bytes from '%c'", (unsigned)cases[k].len,
+                cases[k].len && cases[k].after[0] >= ' ' ? cases[k].after[0] : '.');
+        parse(a6, 0, &m);
+        check_framed(what, data, n + cases[k].len, &m, &want, cases[k].accepted, runs);
+    }
+    {
+        /* a CRC-16 sentence inside quotes, then the same cut to "*HHH" */
+        char line[64];
+        const char *body = "VNQTN,0.1,0.2,0.3,0.927362";
+        int runs[QN_VN_TRUNCATED + 1] = {0}, want = 0;
+        size_t n = (size_t)sprintf(line, "\"$%s*%04X\"", body,
+                                   qn_vn_crc16((const unsigned char *)body, strlen(body)));
+        runs[QN_VN_GARBAGE] = 2;
+        line[n - 1] = 0;
+        parse(line + 1, 0, &m);
+        line[n - 1] = '"';
+        check_framed("a CRC-16 sentence in quotes", (const unsigned char *)line, n, &m, &want, 1,
+                     runs);
+        memmove(line + n - 2, line + n - 1, 1);
+        runs[QN_VN_TRUNCATED] = 1;
+        check_framed("a CRC-16 sentence cut to 3 digits", (const unsigned char *)line, n - 1, &m,
+                     &want, 0, runs);
+    }
+    CHECK(parse(gga, 0, &m) == QN_VN_FOREIGN && parse(rmc, 0, &m) == QN_VN_FOREIGN,
+          "NMEA GGA and RMC with good checksums are foreign");
+    CHECK(parse("$PGRME,15.0,M,45.0,M,25.0,M*1C", 0, &m) == QN_VN_FOREIGN,
+          "a proprietary NMEA sentence is foreign");
+    CHECK(parse("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*46", 0, &m) ==
+              QN_VN_BAD_CHECKSUM,
+          "another talker's sentence with a wrong checksum: bad checksum");
+    CHECK(parse("$,+010.071,+000.278,-002.026*60", 0, &m) == QN_VN_BAD_CHECKSUM,
+          "spliced, the header lost: bad checksum");
+    CHECK(parse("$VNYPR,+010.078,-002.026*60", 0, &m) == QN_VN_BAD_CHECKSUM,
+          "spliced, bytes of the middle lost: bad checksum");
+    CHECK(parse("$12,3*1C", 0, &m) == QN_VN_MALFORMED, "a good checksum, but no talker's header");
+    CHECK(parse("$VNYPR,+010.071,+000.278,-002.026*60\"", 0, &m) == QN_VN_MALFORMED,
+          "one message: nothing may follow its checksum");
+}
+
+/* The real VN-100 capture log.txt in the shapes real files have, each built
+ * here from its lines: every sentence comes out with the values of its line,
+ * and the runs between them are counted with their reasons. */
+static void test_capture_shapes(const char *dir)
+{
+    static char lines[1000][256];
+    static qn_vn_ascii ref[1000];
+    static int want[1000];
+    static unsigned char data[1 << 19];
+    const char *gga = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
+    const char *rmc = "$GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W*6A\r\n";
+    char path[1024];
+    int count = 0, k, m, shape, ok = 1;
+    FILE *f;
+    tally t;
+    snprintf(path, sizeof path, "%s/vn100-rugged-ymr/log.txt", dir);
+    f = fopen(path, "r");
+    CHECK(f != NULL, path);
+    if (f == NULL)
+        return;
+    while (count < 1000 && fgets(lines[count], sizeof lines[count], f)) {
+        lines[count][strcspn(lines[count], "\r\n")] = 0;
+        ok &= parse(lines[count], 0, &ref[count]) == QN_VN_OK;
+        count++;
+    }
+    fclose(f);
+    CHECK(ok && count == 975, "log.txt: 975 lines, each a sentence");
+    for (shape = 0; shape < 6; shape++) {
+        static const char *names[] = {
+            "log.txt in quoted CSV cells",      "log.txt in CSV cells with CR LF in the quotes",
+            "log.txt without the last line end", "log.txt with NMEA GGA and RMC between",
+            "log.txt after a logger's own text", "log.txt with spliced sentences",
+        };
+        int runs[QN_VN_TRUNCATED + 1] = {0};
+        size_t n = 0;
+        m = 0;
+        if (shape < 2)
+            n += (size_t)sprintf((char *)data, "index,time,raw\n");
+        for (k = 0; k < count; k++) {
+            char *out = (char *)data + n;
+            if (shape == 0)
+                n += (size_t)sprintf(out, "%d,%.3f,\"%s\"\n", k, 0.05 * k, lines[k]);
+            else if (shape == 1)
+                n += (size_t)sprintf(out, "%d,%.3f,\"%s\r\n\"\n", k, 0.05 * k, lines[k]);
+            else if (shape == 2)
+                n += (size_t)sprintf(out, k + 1 < count ? "%s\r\n" : "%s", lines[k]);
+            else if (shape == 3)
+                n += (size_t)sprintf(out, k % 4 ? "%s\r\n" : "%s\r\n%s%s", lines[k], gga, rmc);
+            else if (shape == 4)
+                n += (size_t)sprintf(out, k % 100 ? "[%09.3f] rx: %s\r\n"
+                                                  : "# log rotated, 115200 baud\n[%09.3f] rx: %s\r\n",
+                                     0.05 * k, lines[k]);
+            else if (k % 10 == 5 && k + 1 < count &&
+                     qn_vn_checksum8((const unsigned char *)lines[k], 40) !=
+                         qn_vn_checksum8((const unsigned char *)lines[k + 1], 40)) {
+                /* bytes lost across a line end (where the XOR can tell) */
+                n += (size_t)sprintf(out, "%.40s%s\r\n", lines[k], lines[k + 1] + 40);
+                k++;
+                runs[QN_VN_BAD_CHECKSUM]++;
+                continue;
+            } else {
+                n += (size_t)sprintf(out, "%s\r\n", lines[k]);
+            }
+            want[m++] = k;
+        }
+        if (shape < 2)
+            runs[QN_VN_GARBAGE] = count + 1; /* before each cell's sentence, and the last '"' */
+        else if (shape == 3)
+            runs[QN_VN_FOREIGN] = 2 * ((count + 3) / 4);
+        else if (shape == 4)
+            runs[QN_VN_GARBAGE] = count;
+        t = check_framed(names[shape], data, n, ref, want, m, runs);
+        printf("%s: %d of %d sentences, %d rejected runs (%d garbage, %d foreign, %d bad "
+               "checksum)\n",
+               names[shape], t.accepted, m, t.rejected, t.runs[QN_VN_GARBAGE],
+               t.runs[QN_VN_FOREIGN], t.runs[QN_VN_BAD_CHECKSUM]);
     }
 }
 
@@ -495,9 +678,11 @@ int main(int argc, char **argv)
     test_tables();
     test_binary();
     test_corruption();
+    test_framing();
     if (argc > 1) {
         test_capture(argv[1], "log.txt", 0);
         test_capture(argv[1], "0513test.txt", 1);
+        test_capture_shapes(argv[1]);
     } else {
         printf("test_vn: no data folder given, the VN-100 capture tests are skipped\n");
     }
