@@ -60,11 +60,11 @@ static void test_ascii(void)
     CHECK(parse(qmr, 0, &m) == QN_VN_OK, "manual's register 15 example parses");
     CHECK(m.type == QN_VN_QMR && m.reg == 15 && m.n == 13, "register 15 is QMR content");
     CHECK(m.v[0] == -0.017057 && m.v[3] == 0.998255 && m.v[12] == -0.001582, "QMR values exact");
-    CHECK(parse("$VNYMR,+170.786,-005.153,+009.880,-00.1957,+00.2218,+00.6401,-00.952,-02.181,"
-                "-09.775,-00.074567,+00.621957,-01.272982*68",
+    CHECK(parse("$VNYMR,+123.456,-004.321,+010.500,-00.2000,+00.3000,+00.5000,-00.900,-02.100,"
+                "-09.800,-00.050000,+00.600000,-01.250000*65",
                 0, &m) == QN_VN_OK &&
-              m.type == QN_VN_YMR && m.n == 12 && m.v[0] == 170.786 && m.v[11] == -1.272982,
-          "a VN-100 $VNYMR line");
+              m.type == QN_VN_YMR && m.n == 12 && m.v[0] == 123.456 && m.v[11] == -1.25,
+          "a $VNYMR line in the VN-100's number format");
     CHECK(parse("$VNYPR,+1.0,-2.5,3*XX", 0, &m) == QN_VN_NO_CHECKSUM, "*XX refused by default");
     CHECK(parse("$VNYPR,+1.0,-2.5,3*XX", QN_VN_ALLOW_NO_CHECKSUM, &m) == QN_VN_OK && m.n == 3 &&
               m.v[1] == -2.5,
