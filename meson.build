@@ -21,6 +21,7 @@ vn_src = files(
   'c/src/vn/binary_values.c',
   'c/src/vn/binary_writer.c',
   'c/src/vn/checksum.c',
+  'c/src/vn/errors.c',
   'c/src/vn/line_scan.c',
   'c/src/vn/messages.c',
   'c/src/vn/number.c',

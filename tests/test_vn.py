@@ -333,8 +333,8 @@ def test_format_ascii_rejects_bad_requests() -> None:
         vn.format_ascii("ABC", [1.0])
     with pytest.raises(ValueError, match="3 fields"):
         vn.format_ascii("YPR", [1.0, 2.0])
-    with pytest.raises(ValueError, match="register 20"):
-        vn.format_ascii("RRG20", [1.0])
+    with pytest.raises(ValueError, match="register 256"):
+        vn.format_ascii("RRG256", [1.0])
 
 
 def test_read_missing_file(tmp_path: Path) -> None:
@@ -519,3 +519,104 @@ def test_binary_rows_follow_the_core_field_table() -> None:
     cells = sum(len(cols) for cols in vn.BINARY_FIELDS.values()) + len(_ext.ROW_TAIL)
     assert row.dtype.itemsize == 8 * cells and row.dtype.names[-2:] == _ext.ROW_TAIL
     assert len(log.rejected) == 0
+
+
+# --- the sensor's replies: $VNERR and the responses of any register ------------------
+
+
+def test_error_replies_have_their_code_and_meaning() -> None:
+    text = "".join(vn.format_ascii("ERR", [c]) for c in (3, 12, 255, 13))
+    assert text.startswith("$VNERR,03*")
+    log = vn.read(text.encode())
+    errors = log.messages["ERR"]
+    assert errors["code"].tolist() == [3, 12, 255, 13]
+    assert errors["meaning"].tolist() == [
+        "invalid checksum",
+        "insufficient baud rate",
+        "error buffer overflow",
+        "not a listed error code",
+    ]
+    assert errors["line"].tolist() == [1, 2, 3, 4] and len(log.rejected) == 0
+    assert vn.ERROR_CODES == dict(_ext.ERROR_CODES)
+    assert sorted(vn.ERROR_CODES) == [*range(1, 13), 255]
+
+
+def test_register_replies_are_records_of_their_register() -> None:
+    text = (
+        vn.format_ascii("RRG5", [115200])
+        + vn.format_ascii("RRG21", [1.0, -0.5, 0.25, 0.0, 0.0, -9.793])
+        + vn.format_ascii("RRG5", [921600])
+        + vn.format_ascii("WRG6", [14])
+        + _with_xor("VNRRG,01,VN-100T-CR")
+        + vn.format_ascii("RRG27", [1.0] * 12)
+    )
+    log = vn.read(text.encode())
+    assert len(log.rejected) == 0
+    assert set(log.messages) == {"RRG5", "RRG21", "WRG6", "RRG1", "RRG27"}
+    baud = log.messages["RRG5"]
+    assert baud.dtype.names == ("count", "value1", *_ext.ROW_TAIL)
+    assert baud["value1"].tolist() == [115200.0, 921600.0] and baud["line"].tolist() == [1, 3]
+    ref = log.messages["RRG21"][0]
+    assert ref["count"] == 6
+    assert [ref[f"value{k}"] for k in range(1, 7)] == [1.0, -0.5, 0.25, 0.0, 0.0, -9.793]
+    assert log.messages["WRG6"]["value1"].tolist() == [14.0]
+    model = log.messages["RRG1"][0]
+    assert model["count"] == 1 and np.isnan(model["value1"])
+    assert log.messages["RRG27"].dtype.names[:3] == ("yaw", "pitch", "roll")
+
+
+def test_register_rows_are_as_wide_as_the_longest_reply() -> None:
+    text = vn.format_ascii("RRG30", [1, 2]) + vn.format_ascii("RRG30", [7, 8, 9, 10])
+    rows = vn.read(text.encode()).messages["RRG30"]
+    assert rows["count"].tolist() == [2, 4]
+    assert rows["value4"][1] == 10.0 and np.isnan(rows["value3"][0])
+
+
+def test_replies_from_a_live_stream() -> None:
+    text = vn.format_ascii("ERR", [9]) + vn.format_ascii("WRG75", [2, 4, 1, 0x29])
+    records = list(vn.iter_messages(io.BytesIO(text.encode()), chunk_size=5))
+    assert [(r.name, r.values) for r in records] == [
+        ("ERR", {"code": 9, "meaning": "unauthorized access"}),
+        ("WRG75", {"value1": 2.0, "value2": 4.0, "value3": 1.0, "value4": 41.0}),
+    ]
+
+
+def _mixed_stream(repeat: int) -> bytes:
+    ymr = vn.format_ascii("YMR", [10.0, -2.0, 1.5, 0.1, 0.2, 0.3, 0.0, 0.0, -9.8, 0.01, 0, 0])
+    block = (
+        ymr * 3
+        + vn.format_ascii("ERR", [4])
+        + ymr
+        + vn.format_ascii("RRG5", [115200])
+        + "noise"
+        + vn.format_ascii("WRG6", [14])
+        + "$VNERR,04*00\r\n"  # a damaged error reply: bad checksum
+    )
+    return (block * repeat).encode()
+
+
+def test_mixed_stream_counts_every_record_and_byte() -> None:
+    data = _mixed_stream(3)
+    log = vn.read(data)
+    assert {k: len(v) for k, v in log.messages.items()} == {
+        "YMR": 12,
+        "ERR": 3,
+        "RRG5": 3,
+        "WRG6": 3,
+    }
+    assert log.messages["ERR"]["meaning"].tolist() == ["invalid command"] * 3
+    assert Counter(log.rejected["reason"].tolist()) == {"garbage": 3, "bad checksum": 3}
+    # the rejected runs are exactly the noise and the damaged lines: the records the rest
+    assert int(log.rejected["length"].sum()) == 3 * (len("noise") + len("$VNERR,04*00\r\n"))
+    assert log.size == len(data)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_mixed_stream_is_independent_of_threads_and_chunks(
+    threads: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = _mixed_stream(20_000)  # 4 MB
+    one = vn.read(data, threads=1)
+    assert len(one.messages["ERR"]) == 20_000 and len(one.messages["WRG6"]) == 20_000
+    monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
+    _same(vn.read(data, threads=threads), one)

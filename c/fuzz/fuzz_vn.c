@@ -99,6 +99,13 @@ static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned lo
                     again.n != ev.ascii.n ||
                     (ev.offset + len < n && checksum_byte(data[ev.offset + len])))
                     abort();
+                /* a reply's values within what it can hold: an error's one code
+                 * of 2 hex digits, a register's id and at most QN_VN_MAX_FIELDS */
+                if ((ev.ascii.type == QN_VN_ERR &&
+                     (ev.ascii.n != 1 || !(ev.ascii.v[0] >= 0 && ev.ascii.v[0] <= 255))) ||
+                    ev.ascii.n < 0 || ev.ascii.n > QN_VN_MAX_FIELDS || ev.ascii.reg < 0 ||
+                    ev.ascii.reg > 255)
+                    abort();
             }
             if (ev.kind == QN_VN_EVENT_REJECTED &&
                 (ev.reason == QN_VN_BAD_CHECKSUM || ev.reason == QN_VN_NO_CHECKSUM ||

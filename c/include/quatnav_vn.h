@@ -29,7 +29,8 @@ unsigned qn_vn_checksum8(const unsigned char *data, size_t n);
 unsigned qn_vn_crc16(const unsigned char *data, size_t n);
 unsigned qn_vn_crc16_update(unsigned crc, const unsigned char *data, size_t n);
 
-/* The ASCII messages that carry attitude. */
+/* The ASCII messages: those that carry attitude, and the sensor's replies
+ * that are not in the table of messages (errors, register responses). */
 typedef enum {
     QN_VN_YPR = 1, /* yaw, pitch, roll [deg] */
     QN_VN_QTN,     /* quaternion x, y, z, w */
@@ -38,7 +39,10 @@ typedef enum {
     QN_VN_MAR,     /* magnetic, acceleration, angular rate */
     QN_VN_YBA,     /* yaw, pitch, roll, body acceleration [m/s^2], angular rate */
     QN_VN_YIA,     /* yaw, pitch, roll, inertial acceleration [m/s^2], angular rate */
-    QN_VN_INS      /* INS solution (VN-200/300): see qn_vn_ascii_fields */
+    QN_VN_INS,     /* INS solution (VN-200/300): see qn_vn_ascii_fields */
+    QN_VN_ERR,     /* $VNERR: one value, the error code (see qn_vn_error_meaning) */
+    QN_VN_RRG,     /* $VNRRG of a register without a message of its own: its fields */
+    QN_VN_WRG      /* $VNWRG, the reply to a register write: the fields written */
 } qn_vn_ascii_type;
 
 /* Why a message was not accepted. */
@@ -47,7 +51,7 @@ typedef enum {
     QN_VN_BAD_CHECKSUM, /* checksum present and wrong */
     QN_VN_NO_CHECKSUM,  /* "*XX": checksums off, and the caller does not allow that */
     QN_VN_MALFORMED,    /* not the message's field count, or a field that is no number */
-    QN_VN_UNKNOWN,      /* a header (or register) this parser does not know */
+    QN_VN_UNKNOWN,      /* a header this parser does not know (or a binary layout) */
     QN_VN_FOREIGN       /* another talker's sentence, checksum good: "$GPGGA,...*47" */
 } qn_vn_status;
 
@@ -55,7 +59,12 @@ typedef enum {
 
 /* A parsed ASCII message. Register reads ($VNRRG) of registers 8, 9, 15 and 27
  * are reported as the async message with the same content (YPR, QTN, QMR, YMR)
- * with register set; async messages have register 0. */
+ * with register set; async messages have register 0. Any other register read
+ * is QN_VN_RRG, and every write reply ($VNWRG) QN_VN_WRG, with the register's
+ * id and its n comma-separated fields (0 to QN_VN_MAX_FIELDS) read as decimal
+ * numbers: a field that is not one (a model name "VN-100T", a version
+ * "2.1.0.0") is NaN, and a field printed in hex reads as its decimal digits
+ * (no table says which fields of which register are hex). */
 typedef struct {
     qn_vn_ascii_type type;
     int reg;
@@ -74,8 +83,9 @@ typedef struct {
  * on commas, so field widths may vary. */
 qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn_ascii *msg);
 
-/* The number of values of a message type (QN_VN_INS: 15), and its header
- * after "$VN" ("YMR"); 0 and NULL for other values. */
+/* The number of values of a message type (QN_VN_INS: 15; QN_VN_ERR: 1;
+ * QN_VN_RRG, QN_VN_WRG: 0, as it varies by register), and its header after
+ * "$VN" ("YMR", "ERR", "RRG"); 0 and NULL for other values. */
 int qn_vn_ascii_fields(qn_vn_ascii_type type);
 const char *qn_vn_ascii_header(qn_vn_ascii_type type);
 
@@ -88,6 +98,17 @@ typedef struct {
 } qn_vn_message_info;
 
 const qn_vn_message_info *qn_vn_ascii_messages(size_t *n);
+
+/* The error codes a sensor reports in "$VNERR,<code>*HH" (the code in hex),
+ * *n of them, each with its meaning for people ("invalid checksum");
+ * qn_vn_error_meaning gives a code's, or NULL for a code not listed. */
+typedef struct {
+    int code;
+    const char *meaning;
+} qn_vn_error_info;
+
+const qn_vn_error_info *qn_vn_errors(size_t *n);
+const char *qn_vn_error_meaning(int code);
 
 /* ---- streaming --------------------------------------------------------------
  *

@@ -24,6 +24,7 @@ from ._threads import get_num_threads
 
 __all__ = [
     "BINARY_FIELDS",
+    "ERROR_CODES",
     "FIELDS",
     "Log",
     "Record",
@@ -115,6 +116,15 @@ _BINARY_INDEX = {entry[3]: k for k, entry in enumerate(_BINARY_TABLE)}
 #: Why bytes were rejected: the C core's codes and names.
 REASONS: dict[int, str] = dict(_ext.REASONS)
 
+#: The error codes of ``$VNERR`` replies and their meanings: the C core's table, from the
+#: VN-100/VN-200/VN-300 user manuals (see docs/VECTORNAV_PROTOCOL.md).
+ERROR_CODES: dict[int, str] = dict(_ext.ERROR_CODES)
+
+# the replies whose kind is their header and register ("RRG5", "WRG6"): responses of
+# registers without a message of their own; rows of a field count, then _ext.MAX_FIELDS
+# values (NaN past the count)
+_REPLIES = ("RRG", "WRG")
+
 # the cells of the extension's rows (8 bytes each): a record's values, then _ext.ROW_TAIL
 # (offset, line); a rejected run's _ext.REJECTED_ROW (offset, length, line, reason code)
 _TAIL = [(name, np.int64) for name in _ext.ROW_TAIL]
@@ -129,7 +139,12 @@ class Log:
     ----------
     messages : dict of str to numpy structured array
         One array per message kind: ``"YMR"`` for ``$VNYMR`` lines, ``"RRG15"`` for
-        reads of register 15, ... (fields as in `FIELDS`), and ``"binary"``,
+        reads of register 15, ... (fields as in `FIELDS`); ``"ERR"`` for the
+        sensor's ``$VNERR`` replies (``code`` and its ``meaning`` from
+        `ERROR_CODES`); ``"RRG5"``, ``"WRG6"``, ... for the read and write
+        replies of each register without a message of its own (``count``, the
+        number of fields it printed, and ``value1``.. up to the largest count,
+        NaN past a record's count or where a field is no decimal number); and ``"binary"``,
         ``"binary_2"``, ... for binary packets, one per packet layout, with the
         decoded fields of the common and attitude groups (``yaw``, ``qx``..``qw``,
         ``c00``..``c22`` of the DCM with ``v_body = C v_ref``, times in ns, status
@@ -169,6 +184,36 @@ class Log:
 def _structured(name: str, rows: np.ndarray) -> np.ndarray:
     """The rows of one ASCII message kind (values, offset, line) as a structured array."""
     return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL)
+
+
+def _meaning(code: int) -> str:
+    return ERROR_CODES.get(code, "not a listed error code")
+
+
+def _errors(rows: np.ndarray) -> np.ndarray:
+    """The rows of ``$VNERR`` replies (code, offset, line) with each code's meaning."""
+    raw = rows.view([("code", np.float64), *_TAIL])
+    width = max(len(m) for m in (*ERROR_CODES.values(), _meaning(-1)))
+    out = np.empty(len(raw), [("code", np.int64), ("meaning", f"U{width}"), *_TAIL])
+    out["code"] = raw["code"]
+    out["meaning"] = [_meaning(int(c)) for c in raw["code"]]
+    for name, _ in _TAIL:
+        out[name] = raw[name]
+    return out
+
+
+def _register_rows(rows: np.ndarray) -> np.ndarray:
+    """The rows of one register's replies (count, values, offset, line), as many value
+    columns as the longest reply printed."""
+    values = [f"value{k + 1}" for k in range(_ext.MAX_FIELDS)]
+    raw = rows.view([("count", np.float64), *((v, np.float64) for v in values), *_TAIL])
+    width = int(raw["count"].max()) if len(raw) else 0
+    out = np.empty(
+        len(raw), [("count", np.int64), *((v, np.float64) for v in values[:width]), *_TAIL]
+    )
+    for name in out.dtype.names:
+        out[name] = raw[name]
+    return out
 
 
 # bytes per read() of a file: memory stays bounded and progress can be reported
@@ -244,7 +289,12 @@ def read(
     raw_binary = parsed.pop("binary")
     messages = {}
     for (header, register), rows in parsed.items():
-        messages[header if register == 0 else f"RRG{register}"] = _structured(header, rows)
+        if header == "ERR":
+            messages[header] = _errors(rows)
+        elif header in _REPLIES:
+            messages[f"{header}{register}"] = _register_rows(rows)
+        else:
+            messages[header if register == 0 else f"RRG{register}"] = _structured(header, rows)
     rejected = np.empty(
         len(raw_rejected),
         dtype=[(f, "U30" if f == "reason" else t) for f, t in _REJECTED_ROW],
@@ -355,7 +405,10 @@ def format_ascii(message: str, values: Any, checksum: str | None = "xor") -> str
     ----------
     message : str
         A key of `FIELDS` (``"YMR"``), or ``"RRG8"``, ``"RRG9"``, ``"RRG15"``,
-        ``"RRG27"`` for a register read.
+        ``"RRG27"`` for a register read; ``"ERR"`` for an error reply (one value,
+        the code, printed in hex); ``"RRG<id>"`` of any other register or
+        ``"WRG<id>"`` for a register's read or write reply (any number of values,
+        printed as decimal numbers).
     values : sequence of float
         The message's fields, in the order and units of `FIELDS`.
     checksum : {"xor", "crc", None}, default "xor"
@@ -372,11 +425,18 @@ def format_ascii(message: str, values: Any, checksum: str | None = "xor") -> str
     >>> vn.format_ascii("YPR", [10.0, -2.5, 0.25])
     '$VNYPR,+0010.000,-0002.500,+0000.250*5D\\r\\n'
     """
-    if message.startswith("RRG"):
+    if message == "ERR":
+        (code,) = values
+        return _sentence(f"VNERR,{int(code):02X}", checksum)
+    if message[:3] in _REPLIES and message[3:].isdigit():
         register = int(message[3:])
-        if register not in _REGISTERS:
-            raise ValueError(f"register {register} carries no attitude message")
-        header, fields = f"VNRRG,{register:02d}", FIELDS[_REGISTERS[register]]
+        if not 0 <= register <= 255:
+            raise ValueError(f"register {register} is not 0 to 255")
+        if message[:3] == "RRG" and register in _REGISTERS:
+            header, fields = f"VNRRG,{register:02d}", FIELDS[_REGISTERS[register]]
+        else:
+            parts = [f"{float(v):.10g}" for v in values]
+            return _sentence(",".join([f"VN{message[:3]}", f"{register:02d}", *parts]), checksum)
     elif message in FIELDS:
         header, fields = f"VN{message}", FIELDS[message]
     else:
@@ -392,7 +452,11 @@ def format_ascii(message: str, values: Any, checksum: str | None = "xor") -> str
             parts.append(f"{int(v)}")
         else:
             parts.append(_FORMATS[unit].format(v))
-    body = ",".join([header, *parts])
+    return _sentence(",".join([header, *parts]), checksum)
+
+
+def _sentence(body: str, checksum: str | None) -> str:
+    """``$body*checksum`` and the line end."""
     if checksum == "xor":
         tail = f"{_ext.checksum8(body.encode()):02X}"
     elif checksum == "crc":
@@ -408,8 +472,8 @@ class Record(NamedTuple):
     """One event of a live stream: an accepted message or a rejected run of bytes."""
 
     kind: str  # "ascii", "binary" or "rejected"
-    name: str  # "YMR", "RRG15", "binary"; for a rejected run its reason (see REASONS)
-    values: dict[str, float]  # field -> value in the sensor's units (empty when rejected)
+    name: str  # "YMR", "RRG15", "ERR", "WRG6", "binary"; a rejected run's reason (REASONS)
+    values: dict[str, Any]  # field -> value in the sensor's units (empty when rejected)
     offset: int  # byte offset in the stream
     line: int  # line number, from 1
     length: int = 0  # bytes (rejected runs)
@@ -459,6 +523,12 @@ def _record(event: tuple[Any, ...]) -> Record:
     kind = event[0]
     if kind == "ascii":
         _, header, register, values, offset, line = event
+        if header == "ERR":
+            code = int(values[0])
+            return Record(kind, header, {"code": code, "meaning": _meaning(code)}, offset, line)
+        if header in _REPLIES:
+            named = {f"value{k + 1}": v for k, v in enumerate(values)}
+            return Record(kind, f"{header}{register}", named, offset, line)
         name = header if register == 0 else f"RRG{register}"
         return Record(
             kind, name, dict(zip((f for f, _ in FIELDS[header]), values, strict=True)), offset, line

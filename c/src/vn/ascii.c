@@ -1,9 +1,12 @@
 /*
  * ascii.c — one ASCII message parsed: its checksum checked, its header (or
  * register) looked up, its comma-separated values read, the optional
- * trailers of register 30 accepted.
+ * trailers of register 30 accepted; the sensor's replies ($VNERR, register
+ * responses without a message of their own) read as such.
  */
 #include "vn_private.h"
+
+#include <math.h>
 
 #define INS_STATUS_FIELD 2 /* $VNINS prints its status word in hex */
 
@@ -37,6 +40,42 @@ static qn_vn_status verify(const char *text, size_t n, size_t star, unsigned x, 
     return QN_VN_MALFORMED;
 }
 
+/* "$VNERR,<code>": the code, 1 or 2 hex digits (the sensor prints it in hex:
+ * "0C" for 12, "FF" for 255), and nothing after it. */
+static qn_vn_status parse_error(const char *p, const char *end, qn_vn_ascii *msg)
+{
+    unsigned long code;
+    if (end - p > 2 || !qn_vn_parse_hex(p, (size_t)(end - p), &code))
+        return QN_VN_MALFORMED;
+    msg->type = QN_VN_ERR;
+    msg->reg = 0;
+    msg->n = 1;
+    msg->v[0] = (double)code;
+    return QN_VN_OK;
+}
+
+/* The fields p[0..end) of a register response whose register has no message
+ * of its own (any field, p == 0 for none): each a decimal number or NaN, as
+ * registers also hold text (model, firmware version) the record cannot. */
+static qn_vn_status parse_register(const char *p, const char *end, qn_vn_ascii_type type,
+                                   unsigned long reg, qn_vn_ascii *msg)
+{
+    const char *q;
+    int k = 0;
+    for (; p != 0; p = q == end ? 0 : q + 1) {
+        q = qn_vn_field_end(p, end);
+        if (k == QN_VN_MAX_FIELDS)
+            return QN_VN_MALFORMED;
+        if (!qn_vn_parse_decimal(p, (size_t)(q - p), &msg->v[k]))
+            msg->v[k] = NAN;
+        k++;
+    }
+    msg->type = type;
+    msg->reg = (int)reg;
+    msg->n = k;
+    return QN_VN_OK;
+}
+
 /* The header and fields of a VectorNav sentence whose checksum verified. */
 static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg)
 {
@@ -44,13 +83,16 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
     const char *p, *q, *const end = text + star;
     size_t i;
     unsigned long h, reg = 0;
-    int is_register, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
+    int is_register, is_write, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
     /* the header ends at the first comma */
     for (i = 3; i < star && text[i] != ','; i++)
         ;
     if (i == star)
         return QN_VN_MALFORMED;
-    is_register = i - 3 == 3 && text[3] == 'R' && text[4] == 'R' && text[5] == 'G';
+    if (i - 3 == 3 && text[3] == 'E' && text[4] == 'R' && text[5] == 'R')
+        return parse_error(text + i + 1, end, msg);
+    is_write = i - 3 == 3 && text[3] == 'W' && text[4] == 'R' && text[5] == 'G';
+    is_register = is_write || (i - 3 == 3 && text[3] == 'R' && text[4] == 'R' && text[5] == 'G');
     spec = is_register ? 0 : qn_vn_find_header(text + 3, i - 3);
     if (!is_register && spec == 0)
         return QN_VN_UNKNOWN;
@@ -62,9 +104,11 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
         if (!qn_vn_parse_decimal(p, (size_t)(q - p), &v) || v < 0 || v > 255 || v != (int)v)
             return QN_VN_MALFORMED;
         reg = (unsigned long)v;
-        spec = qn_vn_find_register(reg);
+        /* a write reply echoes what was written: never a measurement */
+        spec = is_write ? 0 : qn_vn_find_register(reg);
         if (spec == 0)
-            return QN_VN_UNKNOWN;
+            return parse_register(q == end ? 0 : q + 1, end, is_write ? QN_VN_WRG : QN_VN_RRG,
+                                  reg, msg);
         if (q == end)
             return QN_VN_MALFORMED;
         p = q + 1;

@@ -1,7 +1,7 @@
 /*
  * messages.c — the table of the ASCII messages the parser knows (header,
- * number of values, the register whose read carries the same content) and
- * the look-ups in it.
+ * number of values, the register whose read carries the same content), the
+ * sensor's replies outside it (errors, register responses) and the look-ups.
  */
 #include "vn_private.h"
 
@@ -15,6 +15,12 @@ static const qn_vn_message_info messages[] = {
 };
 #define N_MESSAGES (sizeof messages / sizeof messages[0])
 
+/* replies, not output: kept out of the table of messages, whose rows are
+ * attitude content of a fixed number of values; a register's fields vary
+ * with the register (0 here) */
+static const qn_vn_message_info replies[] = {
+    {"ERR", QN_VN_ERR, 1, 0}, {"RRG", QN_VN_RRG, 0, 0}, {"WRG", QN_VN_WRG, 0, 0}};
+
 const qn_vn_message_info *qn_vn_ascii_messages(size_t *n)
 {
     *n = N_MESSAGES;
@@ -27,6 +33,9 @@ static const qn_vn_message_info *find_type(qn_vn_ascii_type type)
     for (k = 0; k < N_MESSAGES; k++)
         if (messages[k].type == type)
             return &messages[k];
+    for (k = 0; k < sizeof replies / sizeof replies[0]; k++)
+        if (replies[k].type == type)
+            return &replies[k];
     return 0;
 }
 

@@ -22,6 +22,87 @@ static qn_vn_status parse(const char *s, unsigned flags, qn_vn_ascii *m)
     return qn_vn_parse_ascii(s, strlen(s), flags, m);
 }
 
+/* "$" + body + "*HH" (its XOR) parsed */
+static qn_vn_status parse_xor(const char *body, qn_vn_ascii *m)
+{
+    char text[600];
+    sprintf(text, "$%s*%02X", body, qn_vn_checksum8((const unsigned char *)body, strlen(body)));
+    return parse(text, 0, m);
+}
+
+/* The sensor's replies: $VNERR with its code, and register responses of
+ * registers without a message of their own, read and written. */
+static void test_replies(void)
+{
+    qn_vn_ascii m;
+    size_t n, k;
+    const qn_vn_error_info *e = qn_vn_errors(&n);
+    char text[600];
+    int len, i;
+    CHECK(n == 13 && e[0].code == 1 && e[11].code == 12 && e[12].code == 255,
+          "codes 1 to 12 and 255");
+    for (k = 0; k < n; k++)
+        CHECK(strcmp(qn_vn_error_meaning(e[k].code), e[k].meaning) == 0, "the look-up is the table");
+    CHECK(qn_vn_error_meaning(0) == NULL && qn_vn_error_meaning(13) == NULL, "unlisted codes");
+    CHECK(strcmp(qn_vn_ascii_header(QN_VN_ERR), "ERR") == 0 && qn_vn_ascii_fields(QN_VN_ERR) == 1 &&
+              strcmp(qn_vn_ascii_header(QN_VN_RRG), "RRG") == 0 &&
+              strcmp(qn_vn_ascii_header(QN_VN_WRG), "WRG") == 0 &&
+              qn_vn_ascii_fields(QN_VN_RRG) == 0 && qn_vn_ascii_fields(QN_VN_WRG) == 0,
+          "the replies' headers and values");
+    CHECK(parse_xor("VNERR,03", &m) == QN_VN_OK && m.type == QN_VN_ERR && m.n == 1 &&
+              m.v[0] == 3 && m.reg == 0 && strcmp(qn_vn_error_meaning(3), "invalid checksum") == 0,
+          "error 3: invalid checksum");
+    CHECK(parse_xor("VNERR,0C", &m) == QN_VN_OK && m.v[0] == 12, "the code is hex: 0C is 12");
+    CHECK(parse_xor("VNERR,FF", &m) == QN_VN_OK && m.v[0] == 255, "FF: error buffer overflow");
+    CHECK(parse_xor("VNERR,0D", &m) == QN_VN_OK && m.v[0] == 13, "a code no table lists");
+    CHECK(parse_xor("VNERR,1FF", &m) == QN_VN_MALFORMED, "a code of 3 digits");
+    CHECK(parse_xor("VNERR,0G", &m) == QN_VN_MALFORMED, "a code that is not hex");
+    CHECK(parse_xor("VNERR,03,1", &m) == QN_VN_MALFORMED, "a value after the code");
+    CHECK(parse_xor("VNERR,", &m) == QN_VN_MALFORMED && parse_xor("VNERR", &m) == QN_VN_MALFORMED,
+          "no code");
+    CHECK(parse("$VNERR,0C*00", 0, &m) == QN_VN_BAD_CHECKSUM, "an error with a bad checksum");
+    CHECK(parse_xor("VNRRG,05,115200", &m) == QN_VN_OK && m.type == QN_VN_RRG && m.reg == 5 &&
+              m.n == 1 && m.v[0] == 115200,
+          "register 5 (baud rate) read");
+    CHECK(parse_xor("VNRRG,21,+01.0000,-00.5000,+00.2500,+00.0000,+00.0000,-09.7930", &m) ==
+                  QN_VN_OK &&
+              m.type == QN_VN_RRG && m.reg == 21 && m.n == 6 && m.v[1] == -0.5 &&
+              m.v[5] == -9.793,
+          "register 21 (reference vectors): 6 fields");
+    CHECK(parse_xor("VNRRG,99,1", &m) == QN_VN_OK && m.type == QN_VN_RRG && m.reg == 99,
+          "a register no manual names is still a record");
+    CHECK(parse_xor("VNRRG,01,VN-100T-CR", &m) == QN_VN_OK && m.n == 1 && isnan(m.v[0]),
+          "text (the model) is NaN");
+    CHECK(parse_xor("VNRRG,04,2.1.0.0,7", &m) == QN_VN_OK && m.n == 2 && isnan(m.v[0]) &&
+              m.v[1] == 7,
+          "a version is no number");
+    CHECK(parse_xor("VNRRG,00", &m) == QN_VN_OK && m.type == QN_VN_RRG && m.reg == 0 && m.n == 0,
+          "register 0, no fields");
+    CHECK(parse_xor("VNRRG,06,,3", &m) == QN_VN_OK && m.n == 2 && isnan(m.v[0]) && m.v[1] == 3,
+          "an empty field");
+    CHECK(parse_xor("VNWRG,06,14", &m) == QN_VN_OK && m.type == QN_VN_WRG && m.reg == 6 &&
+              m.n == 1 && m.v[0] == 14,
+          "a write reply");
+    CHECK(parse_xor("VNWRG,08,1,2,3", &m) == QN_VN_OK && m.type == QN_VN_WRG && m.reg == 8 &&
+              m.n == 3,
+          "a write reply to a measurement register is no measurement");
+    CHECK(parse_xor("VNRRG,08,+010.071,+000.278,-002.026", &m) == QN_VN_OK &&
+              m.type == QN_VN_YPR && m.reg == 8,
+          "a read of register 8 is still YPR");
+    CHECK(parse_xor("VNRRG,256,1", &m) == QN_VN_MALFORMED && parse_xor("VNWRG,x", &m) == QN_VN_MALFORMED,
+          "no register id");
+    len = sprintf(text, "VNRRG,30");
+    for (i = 0; i < QN_VN_MAX_FIELDS; i++)
+        len += sprintf(text + len, ",%d", i);
+    CHECK(parse_xor(text, &m) == QN_VN_OK && m.n == QN_VN_MAX_FIELDS && m.v[15] == 15,
+          "QN_VN_MAX_FIELDS fields");
+    sprintf(text + len, ",16");
+    CHECK(parse_xor(text, &m) == QN_VN_MALFORMED, "more fields than a record holds");
+    CHECK(parse("$VNWRG,06,14*59", 0, &m) == QN_VN_OK && parse("$VNWRG,06,14*5F", 0, &m) ==
+                                                             QN_VN_BAD_CHECKSUM,
+          "a write reply with a wrong checksum (59 is right)");
+}
+
 static void test_checksums(void)
 {
     const unsigned char check[] = "123456789";
@@ -90,7 +171,6 @@ static void test_ascii(void)
     CHECK(parse("$VNYPR,+1.0,-2.x,1*XX", QN_VN_ALLOW_NO_CHECKSUM, &m) == QN_VN_MALFORMED,
           "a field that is no number");
     CHECK(parse("$VNYPR,+1.0,,1*XX", QN_VN_ALLOW_NO_CHECKSUM, &m) == QN_VN_MALFORMED, "empty field");
-    CHECK(parse("$VNRRG,99,1*XX", QN_VN_ALLOW_NO_CHECKSUM, &m) == QN_VN_UNKNOWN, "other register");
     /* published lines (docs/VECTORNAV_PROTOCOL.md, vectors A6-A14) */
     CHECK(parse("$VNYPR,+010.071,+000.278,-002.026*60", 0, &m) == QN_VN_OK && m.v[2] == -2.026,
           "A6: VN-100 manual YPR");
@@ -675,6 +755,7 @@ int main(int argc, char **argv)
 {
     test_checksums();
     test_ascii();
+    test_replies();
     test_tables();
     test_binary();
     test_corruption();

@@ -10,6 +10,7 @@
 #define PY_ARRAY_UNIQUE_SYMBOL quatnav_ARRAY_API
 #include <numpy/arrayobject.h>
 
+#include <math.h>
 #include <string.h>
 
 #include "vn_records.h"
@@ -142,7 +143,21 @@ int collect(const qn_vn_event *ev, void *ctx)
         return added == 2 ? add_rejected(c, ev, QN_VN_UNKNOWN) : added; /* a 17th layout */
     }
     G = group_of(c, ev->ascii.type, ev->ascii.reg);
+    if (ev->ascii.type == QN_VN_RRG || ev->ascii.type == QN_VN_WRG) {
+        double v[1 + QN_VN_MAX_FIELDS];
+        int k;
+        v[0] = ev->ascii.n;
+        for (k = 0; k < QN_VN_MAX_FIELDS; k++)
+            v[1 + k] = k < ev->ascii.n ? ev->ascii.v[k] : NAN;
+        return rows_put(&G->rows, v, 1 + QN_VN_MAX_FIELDS) && put_tail(&G->rows, ev);
+    }
     return rows_put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) && put_tail(&G->rows, ev);
+}
+
+size_t group_values(qn_vn_ascii_type type)
+{
+    return type == QN_VN_RRG || type == QN_VN_WRG ? 1 + QN_VN_MAX_FIELDS
+                                                  : (size_t)qn_vn_ascii_fields(type);
 }
 
 void free_collected(collected *c)
@@ -248,7 +263,7 @@ int merge(collected *into, collected *from, long long delta)
     size_t g, l;
     for (g = 0; g < from->ngroups; g++) {
         group *G = &from->groups[g], *H = group_of(into, G->type, G->reg);
-        const size_t values = (size_t)qn_vn_ascii_fields(G->type);
+        const size_t values = group_values(G->type);
         if (!append_rows(&H->rows, &G->rows, values + TAIL_CELLS, values + TAIL_LINE, delta))
             return 0;
     }

@@ -35,8 +35,13 @@ typedef struct {
 } layout;
 
 /* one group of ASCII records: the async messages by type, register reads by
- * register; a row: the values, then the tail */
-#define N_KINDS 16
+ * register, error replies, and the responses of other registers by read or
+ * write and register; a row: the values, then the tail. A register
+ * response's values are its field count and QN_VN_MAX_FIELDS fields, NaN
+ * past the count, so that its rows have one width whatever the register
+ * printed. At most: the async messages, their registers, the errors and two
+ * replies of each of 256 registers. */
+#define N_KINDS (32 + 2 * 256)
 typedef struct {
     qn_vn_ascii_type type;
     int reg;
@@ -51,6 +56,9 @@ typedef struct {
     size_t nlayouts;
     rows rejected;
 } collected;
+
+/* the values of a row of ASCII records of a type */
+size_t group_values(qn_vn_ascii_type type);
 
 /* Pushes data[0..n) through the parser, and then the end of the stream if
  * finish, handing every event to fn (which returns 0 to stop, on an error);
