@@ -99,15 +99,16 @@ typedef struct {
 
 const qn_vn_message_info *qn_vn_ascii_messages(size_t *n);
 
+/* A code with its name for people: a row of the error and reason tables. */
+typedef struct {
+    int code;
+    const char *name;
+} qn_vn_code_name;
+
 /* The error codes a sensor reports in "$VNERR,<code>*HH" (the code in hex),
  * *n of them, each with its meaning for people ("invalid checksum");
  * qn_vn_error_meaning gives a code's, or NULL for a code not listed. */
-typedef struct {
-    int code;
-    const char *meaning;
-} qn_vn_error_info;
-
-const qn_vn_error_info *qn_vn_errors(size_t *n);
+const qn_vn_code_name *qn_vn_errors(size_t *n);
 const char *qn_vn_error_meaning(int code);
 
 /* ---- streaming --------------------------------------------------------------
@@ -141,12 +142,7 @@ typedef enum {
 /* The table of rejection reasons, *n of them: each code (the qn_vn_status
  * values but QN_VN_OK, then QN_VN_GARBAGE and QN_VN_TRUNCATED) with its name
  * for people ("bad checksum"); qn_vn_reason_name gives a code's, or NULL. */
-typedef struct {
-    int code;
-    const char *name;
-} qn_vn_reason_info;
-
-const qn_vn_reason_info *qn_vn_reasons(size_t *n);
+const qn_vn_code_name *qn_vn_reasons(size_t *n);
 const char *qn_vn_reason_name(int reason);
 
 typedef struct {

@@ -10,7 +10,7 @@
  */
 #include "vn_private.h"
 
-static const qn_vn_error_info errors[] = {
+static const qn_vn_code_name errors[] = {
     {1, "hard fault"},              /* a processor fault; the sensor restarts */
     {2, "serial buffer overflow"},  /* commands came in faster than it reads them */
     {3, "invalid checksum"},        /* of the command it received */
@@ -27,7 +27,7 @@ static const qn_vn_error_info errors[] = {
 };
 #define N_ERRORS (sizeof errors / sizeof errors[0])
 
-const qn_vn_error_info *qn_vn_errors(size_t *n)
+const qn_vn_code_name *qn_vn_errors(size_t *n)
 {
     *n = N_ERRORS;
     return errors;
@@ -35,9 +35,5 @@ const qn_vn_error_info *qn_vn_errors(size_t *n)
 
 const char *qn_vn_error_meaning(int code)
 {
-    size_t k;
-    for (k = 0; k < N_ERRORS; k++)
-        if (errors[k].code == code)
-            return errors[k].meaning;
-    return 0;
+    return qn_vn_name_of(errors, N_ERRORS, code);
 }

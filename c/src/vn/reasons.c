@@ -4,7 +4,7 @@
  */
 #include "vn_private.h"
 
-static const qn_vn_reason_info reasons[] = {
+static const qn_vn_code_name reasons[] = {
     {QN_VN_BAD_CHECKSUM, "bad checksum"},
     {QN_VN_NO_CHECKSUM, "checksum off (*XX) not allowed"},
     {QN_VN_MALFORMED, "malformed"},
@@ -15,7 +15,7 @@ static const qn_vn_reason_info reasons[] = {
 };
 #define N_REASONS (sizeof reasons / sizeof reasons[0])
 
-const qn_vn_reason_info *qn_vn_reasons(size_t *n)
+const qn_vn_code_name *qn_vn_reasons(size_t *n)
 {
     *n = N_REASONS;
     return reasons;
@@ -23,9 +23,5 @@ const qn_vn_reason_info *qn_vn_reasons(size_t *n)
 
 const char *qn_vn_reason_name(int reason)
 {
-    size_t k;
-    for (k = 0; k < N_REASONS; k++)
-        if (reasons[k].code == reason)
-            return reasons[k].name;
-    return 0;
+    return qn_vn_name_of(reasons, N_REASONS, reason);
 }

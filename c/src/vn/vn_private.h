@@ -18,6 +18,18 @@
 /* c in each of the 8 bytes of an unsigned long long (for the 8-bytes-at-a-time loops) */
 #define QN_VN_BYTES(c) (0x0101010101010101ull * (c))
 
+/* ---- the tables of codes and names (errors.c, reasons.c) ---- */
+
+/* the name of code in table[0, n), or NULL */
+static inline const char *qn_vn_name_of(const qn_vn_code_name *table, size_t n, int code)
+{
+    size_t k;
+    for (k = 0; k < n; k++)
+        if (table[k].code == code)
+            return table[k].name;
+    return 0;
+}
+
 /* ---- numbers (number.c) ---- */
 
 /* s[0..n-1] as an unsigned hex number of 1..8 digits; 0 if it is not one */

@@ -36,13 +36,13 @@ static void test_replies(void)
 {
     qn_vn_ascii m;
     size_t n, k;
-    const qn_vn_error_info *e = qn_vn_errors(&n);
+    const qn_vn_code_name *e = qn_vn_errors(&n);
     char text[600];
     int len, i;
     CHECK(n == 13 && e[0].code == 1 && e[11].code == 12 && e[12].code == 255,
           "codes 1 to 12 and 255");
     for (k = 0; k < n; k++)
-        CHECK(strcmp(qn_vn_error_meaning(e[k].code), e[k].meaning) == 0, "the look-up is the table");
+        CHECK(strcmp(qn_vn_error_meaning(e[k].code), e[k].name) == 0, "the look-up is the table");
     CHECK(qn_vn_error_meaning(0) == NULL && qn_vn_error_meaning(13) == NULL, "unlisted codes");
     CHECK(strcmp(qn_vn_ascii_header(QN_VN_ERR), "ERR") == 0 && qn_vn_ascii_fields(QN_VN_ERR) == 1 &&
               strcmp(qn_vn_ascii_header(QN_VN_RRG), "RRG") == 0 &&
@@ -264,7 +264,7 @@ static void test_tables(void)
                          QN_VN_FOREIGN,      QN_VN_GARBAGE,     QN_VN_TRUNCATED};
     size_t n, k, j;
     const qn_vn_message_info *m = qn_vn_ascii_messages(&n);
-    const qn_vn_reason_info *r;
+    const qn_vn_code_name *r;
     CHECK(n == 8, "eight ASCII messages");
     for (k = 0; k < n; k++) {
         char text[160];

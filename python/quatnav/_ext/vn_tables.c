@@ -38,16 +38,10 @@ static PyObject *field_item(const void *table, size_t k)
                          f->type != QN_VN_F32 && f->type != QN_VN_F64);
 }
 
-static PyObject *reason_item(const void *table, size_t k)
+static PyObject *code_name_item(const void *table, size_t k)
 {
-    const qn_vn_reason_info *r = (const qn_vn_reason_info *)table + k;
-    return Py_BuildValue("(is)", r->code, r->name);
-}
-
-static PyObject *error_item(const void *table, size_t k)
-{
-    const qn_vn_error_info *e = (const qn_vn_error_info *)table + k;
-    return Py_BuildValue("(is)", e->code, e->meaning);
+    const qn_vn_code_name *c = (const qn_vn_code_name *)table + k;
+    return Py_BuildValue("(is)", c->code, c->name);
 }
 
 static PyObject *name_item(const void *table, size_t k)
@@ -68,18 +62,18 @@ int qn_py_add_vn_tables(PyObject *m)
     size_t nm, nf, nr, ne;
     const qn_vn_message_info *messages = qn_vn_ascii_messages(&nm);
     const qn_vn_field_info *fields = qn_vn_binary_fields(&nf);
-    const qn_vn_reason_info *reasons = qn_vn_reasons(&nr);
-    const qn_vn_error_info *errors = qn_vn_errors(&ne);
+    const qn_vn_code_name *reasons = qn_vn_reasons(&nr);
+    const qn_vn_code_name *errors = qn_vn_errors(&ne);
     PyObject *t[7];
     const char *const names[7] = {"ASCII_MESSAGES", "BINARY_TABLE", "REASONS", "ROW_TAIL",
                                   "REJECTED_ROW", "ERROR_CODES", "MAX_FIELDS"};
     int k, ok = 1;
     t[0] = table_tuple(messages, nm, message_item);
     t[1] = table_tuple(fields, nf, field_item);
-    t[2] = table_tuple(reasons, nr, reason_item);
+    t[2] = table_tuple(reasons, nr, code_name_item);
     t[3] = table_tuple(qn_vn_tail_cells, TAIL_CELLS, name_item);
     t[4] = table_tuple(qn_vn_rejected_cells, REJECTED_CELLS, name_item);
-    t[5] = table_tuple(errors, ne, error_item);
+    t[5] = table_tuple(errors, ne, code_name_item);
     t[6] = PyLong_FromLong(QN_VN_MAX_FIELDS);
     for (k = 0; k < 7; k++) {
         ok = ok && t[k] != NULL && PyModule_AddObjectRef(m, names[k], t[k]) == 0;
