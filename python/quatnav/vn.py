@@ -116,8 +116,8 @@ _BINARY_INDEX = {entry[3]: k for k, entry in enumerate(_BINARY_TABLE)}
 #: Why bytes were rejected: the C core's codes and names.
 REASONS: dict[int, str] = dict(_ext.REASONS)
 
-#: The error codes of ``$VNERR`` replies and their meanings: the C core's table, from the
-#: VN-100/VN-200/VN-300 user manuals (see docs/VECTORNAV_PROTOCOL.md).
+#: The error codes of ``$VNERR`` replies and their meanings: the C core's table, from
+#: VectorNav's Programming Library (see docs/VECTORNAV_PROTOCOL.md).
 ERROR_CODES: dict[int, str] = dict(_ext.ERROR_CODES)
 
 # the replies whose kind is their header and register ("RRG5", "WRG6"): responses of
@@ -184,6 +184,14 @@ class Log:
 def _structured(name: str, rows: np.ndarray) -> np.ndarray:
     """The rows of one ASCII message kind (values, offset, line) as a structured array."""
     return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL)
+
+
+def _kind(header: str, register: int) -> str:
+    """The kind of an ASCII record: its header ("YMR", "ERR"), or for a register
+    response the reply and register ("RRG15" for a read of register 15, "WRG6")."""
+    if header in _REPLIES:
+        return f"{header}{register}"
+    return header if register == 0 else f"RRG{register}"
 
 
 def _meaning(code: int) -> str:
@@ -292,9 +300,9 @@ def read(
         if header == "ERR":
             messages[header] = _errors(rows)
         elif header in _REPLIES:
-            messages[f"{header}{register}"] = _register_rows(rows)
+            messages[_kind(header, register)] = _register_rows(rows)
         else:
-            messages[header if register == 0 else f"RRG{register}"] = _structured(header, rows)
+            messages[_kind(header, register)] = _structured(header, rows)
     rejected = np.empty(
         len(raw_rejected),
         dtype=[(f, "U30" if f == "reason" else t) for f, t in _REJECTED_ROW],
@@ -528,11 +536,9 @@ def _record(event: tuple[Any, ...]) -> Record:
             return Record(kind, header, {"code": code, "meaning": _meaning(code)}, offset, line)
         if header in _REPLIES:
             named = {f"value{k + 1}": v for k, v in enumerate(values)}
-            return Record(kind, f"{header}{register}", named, offset, line)
-        name = header if register == 0 else f"RRG{register}"
-        return Record(
-            kind, name, dict(zip((f for f, _ in FIELDS[header]), values, strict=True)), offset, line
-        )
+        else:
+            named = dict(zip((f for f, _ in FIELDS[header]), values, strict=True))
+        return Record(kind, _kind(header, register), named, offset, line)
     if kind == "binary":
         _, packet, offset, line = event
         rec = read(packet).messages["binary"][0]
