@@ -151,6 +151,10 @@ class Log:
         words and counts as integers; an attitude field that repeats a common one
         gets the prefix ``attitude_``). Each also has ``offset`` (byte offset of the record in the
         input) and ``line`` (its line number, from 1).
+    fields : dict of str to tuple of (str, str)
+        For each kind of `messages`, its columns but ``offset`` and ``line``, in order, each
+        as ``(column, unit)``: the sensor's units (``"deg"``, ``"ns"``, ``"1"`` for counts,
+        status words and unitless values, ``""`` where no source states one).
     rejected : numpy structured array
         Every rejected run of bytes: ``offset``, ``length``, ``line`` and ``reason``
         (a string of `REASONS`).
@@ -159,6 +163,7 @@ class Log:
     """
 
     messages: dict[str, np.ndarray]
+    fields: dict[str, tuple[tuple[str, str], ...]]
     rejected: np.ndarray
     size: int
 
@@ -181,9 +186,13 @@ class Log:
         return "\n".join(lines)
 
 
-def _structured(name: str, rows: np.ndarray) -> np.ndarray:
+# a kind's records and their columns with units, as `Log` holds them
+_Kind = tuple[np.ndarray, tuple[tuple[str, str], ...]]
+
+
+def _structured(name: str, rows: np.ndarray) -> _Kind:
     """The rows of one ASCII message kind (values, offset, line) as a structured array."""
-    return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL)
+    return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL), FIELDS[name]
 
 
 def _kind(header: str, register: int) -> str:
@@ -198,7 +207,7 @@ def _meaning(code: int) -> str:
     return ERROR_CODES.get(code, "not a listed error code")
 
 
-def _errors(rows: np.ndarray) -> np.ndarray:
+def _errors(rows: np.ndarray) -> _Kind:
     """The rows of ``$VNERR`` replies (code, offset, line) with each code's meaning."""
     raw = rows.view([("code", np.float64), *_TAIL])
     width = max(len(m) for m in (*ERROR_CODES.values(), _meaning(-1)))
@@ -207,10 +216,10 @@ def _errors(rows: np.ndarray) -> np.ndarray:
     out["meaning"] = [_meaning(int(c)) for c in raw["code"]]
     for name, _ in _TAIL:
         out[name] = raw[name]
-    return out
+    return out, (("code", "1"), ("meaning", "text"))
 
 
-def _register_rows(rows: np.ndarray) -> np.ndarray:
+def _register_rows(rows: np.ndarray) -> _Kind:
     """The rows of one register's replies (count, values, offset, line), as many value
     columns as the longest reply printed."""
     values = [f"value{k + 1}" for k in range(_ext.MAX_FIELDS)]
@@ -221,7 +230,7 @@ def _register_rows(rows: np.ndarray) -> np.ndarray:
     )
     for name in out.dtype.names:
         out[name] = raw[name]
-    return out
+    return out, (("count", "1"), *((v, "") for v in values[:width]))
 
 
 # bytes per read() of a file: memory stays bounded and progress can be reported
@@ -295,14 +304,14 @@ def read(
     parsed = reader.finish()
     raw_rejected = parsed.pop("rejected").view(_REJECTED_ROW)
     raw_binary = parsed.pop("binary")
-    messages = {}
+    kinds: dict[str, _Kind] = {}
     for (header, register), rows in parsed.items():
         if header == "ERR":
-            messages[header] = _errors(rows)
+            kinds[header] = _errors(rows)
         elif header in _REPLIES:
-            messages[_kind(header, register)] = _register_rows(rows)
+            kinds[_kind(header, register)] = _register_rows(rows)
         else:
-            messages[_kind(header, register)] = _structured(header, rows)
+            kinds[_kind(header, register)] = _structured(header, rows)
     rejected = np.empty(
         len(raw_rejected),
         dtype=[(f, "U30" if f == "reason" else t) for f, t in _REJECTED_ROW],
@@ -312,21 +321,25 @@ def read(
             rejected[name] = raw_rejected[name]
     rejected["reason"] = [REASONS.get(int(r), f"code {int(r)}") for r in raw_rejected["reason"]]
     for i, (fields, rows) in enumerate(raw_binary):
-        messages["binary" if i == 0 else f"binary_{i + 1}"] = rows.view(_binary_dtype(fields))
-    return Log(messages, rejected, size)
+        kinds["binary" if i == 0 else f"binary_{i + 1}"] = _binary_rows(fields, rows)
+    return Log(
+        {k: a for k, (a, _) in kinds.items()}, {k: f for k, (_, f) in kinds.items()}, rejected, size
+    )
 
 
-def _binary_dtype(fields: list[int]) -> np.dtype:
-    """The row of a binary layout holding the core's table fields ``fields``."""
+def _binary_rows(fields: list[int], rows: np.ndarray) -> _Kind:
+    """The rows of a binary layout holding the core's table fields ``fields``."""
     table = _BINARY_TABLE
     columns: list[tuple[str, type]] = []
+    units: list[tuple[str, str]] = []
     for k in fields:
         name, is_integer = table[k][3], table[k][4]
-        for column, _unit in BINARY_FIELDS[name]:
+        for column, unit in BINARY_FIELDS[name]:
             if any(column == c for c, _ in columns):  # yaw of both common and attitude
                 column = f"{name.split('.')[0]}_{column}"
             columns.append((column, np.int64 if is_integer else np.float64))
-    return np.dtype(columns + _TAIL)
+            units.append((column, unit))
+    return rows.view(np.dtype(columns + _TAIL)), tuple(units)
 
 
 def format_binary(fields: Mapping[str, Any]) -> bytes:
