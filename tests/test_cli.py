@@ -197,7 +197,10 @@ def test_simulate_binary_then_info_convert_plot(
     assert main(["simulate", "-o", str(log), "--duration", "4", "--rate", "50", "--binary"]) == 0
     assert main(["info", str(log)]) == 0
     out = capsys.readouterr().out
-    assert "binary: 200 records" in out and "sample rate 50 Hz (from time_startup)" in out
+    assert (
+        "binary: 200 records" in out
+        and "sample rate 50 Hz from time_startup; span 12.345 .. 16.325 s (3.98 s)" in out
+    )
     npz = tmp_path / "sim.npz"
     assert main(["convert", str(log), "-o", str(npz), "--to", "ypr,quat,rate"]) == 0
     got = np.load(npz)

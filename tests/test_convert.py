@@ -167,7 +167,11 @@ def test_convert_dcm_is_the_sensors_not_one_from_ypr(tmp_path: Path) -> None:
     done = convert(log, out, ["dcm"], degrees=True)
     records = vn.read(log).messages[done.message]
     got = np.load(out)
-    assert list(got) == ["line", *DCM]
+    assert list(got) == ["line", "time_startup_ns", *DCM]
+    assert got["time_startup_ns"].dtype == np.int64
+    np.testing.assert_array_equal(
+        got["time_startup_ns"], 1_000_000_000 + 10_000_000 * np.arange(200)
+    )
     for c in DCM:
         np.testing.assert_array_equal(got[c], records[c])
         assert got[c].tobytes() == records[c].astype(np.float64).tobytes()

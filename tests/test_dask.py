@@ -302,17 +302,25 @@ def test_convert_logs_on_the_cluster_is_quatnav_convert(
         assert s.error is None and s.output == str(out / f"{log.stem}.parquet")
         got, expected = pd.read_parquet(s.output), pd.read_parquet(reference)
         assert list(got.columns) == list(expected.columns)
-        assert list(got.columns)[:4] == ["line", "yaw_deg", "pitch_deg", "roll_deg"]
+        read = vn.read(log)
+        time = read.time(s.message)
+        timed = ["time_startup_ns"] if time.source == "time_startup" else []
+        first = ["line", *timed, "yaw_deg", "pitch_deg", "roll_deg"]
+        assert list(got.columns)[: len(first)] == first
+        if timed:  # the record's own time, exact
+            assert got["time_startup_ns"].dtype == np.int64
+            np.testing.assert_array_equal(got["time_startup_ns"], time.values)
         for column in got.columns:
             assert same_bits(got[column].to_numpy(), expected[column].to_numpy()), column
-        read = vn.read(log)
         assert s.records == len(got) == len(read.messages[s.message])
         assert s.rejected_runs == len(read.rejected)
         assert s.rejected_bytes == int(read.rejected["length"].sum())
     by_name = {Path(s.path).name: s for s in summaries}
     assert by_name["damaged.log"].rejected_runs > 0 and by_name["damaged.log"].records > 0
-    assert by_name["both.log"].message == "binary"  # 100 packets against 50 lines
-    assert by_name["binary.bin"].message == "binary"
+    # 100 packets against 50 lines: the packets' kind, named as vn.read names it
+    assert by_name["both.log"].message == by_name["binary.bin"].message
+    assert by_name["both.log"].message in vn.read(logs[2]).messages
+    assert by_name["both.log"].records == 100
     assert by_name["dcm.bin"].records == 200 and by_name["dcm.bin"].error is None
     assert "is empty" in by_name["empty.log"].error
     assert "no such file" in by_name["missing.log"].error

@@ -2,6 +2,11 @@
 `quatnav.dask.convert_logs` share, so that both write the same columns from the
 same formulas.
 
+Kinds are named as `quatnav.vn.read` names them; a binary kind (``"time.0001+imu.000e"``)
+can also be asked for by its groups alone (``"time+imu"``) when no other kind of the log
+has the same groups. Every table starts with ``line`` and, when the records carry a time
+(`quatnav.vn.record_time`), that time in its own unit (``time_startup_ns``, an integer).
+
 A record's own attitude is written as it came: its quaternion, its DCM, its yaw,
 pitch and roll. Only what a record lacks is computed, from its quaternion if it
 has one, else from its DCM, else from its yaw, pitch and roll.
@@ -19,6 +24,7 @@ import numpy as np
 from . import _attitude, vn
 
 __all__ = [
+    "EVERY_FIELD",
     "OUTPUTS",
     "LogSummary",
     "UsageError",
@@ -26,6 +32,7 @@ __all__ = [
     "choose",
     "convert",
     "has_attitude",
+    "matches",
     "outputs_of",
     "read_log",
     "table",
@@ -47,6 +54,8 @@ DCM = _names("attitude.dcm")
 RATE = _names("common.angular_rate")
 #: What a conversion can write (``--to`` of ``quatnav convert``).
 OUTPUTS = ("ypr", "quat", "dcm", "rate")
+#: ``--fields`` of ``quatnav convert``: every decoded field of the kind, named with its unit.
+EVERY_FIELD = "all"
 
 
 class UsageError(ValueError):
@@ -63,7 +72,7 @@ class LogSummary(NamedTuple):
 
     path: str  #: the log
     output: str | None  #: the file written
-    message: str | None  #: the message kind converted, e.g. "YMR" or "binary"
+    message: str | None  #: the message kind converted, as `quatnav.vn.read` names it
     records: int | None  #: rows written
     rejected_runs: int | None  #: runs of bytes the parser rejected (the whole log)
     rejected_bytes: int | None  #: bytes in those runs
@@ -108,45 +117,85 @@ def attitude_of(records: np.ndarray) -> np.ndarray | None:
     return None
 
 
+def _groups(kind: str) -> str:
+    """A binary kind's groups without their field words: ``"time+imu"`` of
+    ``"time.0001+imu.000e"`` (an ASCII kind is its own)."""
+    return "+".join(part.split(".")[0] for part in kind.split("+"))
+
+
 def choose(log: vn.Log, message: str | None) -> str:
-    """The message kind to convert: the one asked for, else the attitude kind with most records."""
+    """The message kind to convert: the one asked for, else the attitude kind with most
+    records (the first in sorted order among equals).
+
+    ``message`` is a kind as `quatnav.vn.read` names it, or a binary kind's groups alone
+    (``"time+imu"``) when exactly one kind of the log has them.
+    """
+    kinds = sorted(log.messages)
     if message is not None:
-        if message not in log.messages:
-            raise UsageError(
-                f"no {message} records (the log has: {', '.join(log.messages) or 'none'})"
-            )
-        return message
-    kinds = [k for k, a in log.messages.items() if has_attitude(a) and len(a)]
-    if not kinds:
+        if message in log.messages:
+            return message
+        matches = [k for k in kinds if _groups(k) == message]
+        if len(matches) == 1:
+            return matches[0]
+        if matches:
+            raise UsageError(f"{message} is ambiguous: the log has {', '.join(matches)}")
+        raise UsageError(f"no {message} records (the log has: {', '.join(kinds) or 'none'})")
+    with_attitude = [k for k in kinds if has_attitude(log.messages[k]) and len(log.messages[k])]
+    if not with_attitude:
         raise UsageError("no VectorNav records with attitude in the input")
-    return max(kinds, key=lambda k: len(log.messages[k]))
+    return max(with_attitude, key=lambda k: len(log.messages[k]))
 
 
-def outputs_of(requested: Sequence[str]) -> list[str]:
-    """The requested outputs, checked against `OUTPUTS`."""
+def matches(kind: str, message: str) -> bool:
+    """Whether a record of ``kind`` is one that ``message`` asks for (`choose`'s rule, for
+    a live stream, where the other kinds are not known in advance)."""
+    return kind == message or _groups(kind) == message
+
+
+def outputs_of(requested: Sequence[str], fields: str | None = None) -> list[str]:
+    """The requested outputs, checked against `OUTPUTS` (none only beside ``fields``)."""
     outputs = [o.strip() for o in requested if o.strip()]
-    if not outputs or any(o not in OUTPUTS for o in outputs):
+    if fields is not None and fields != EVERY_FIELD:
+        raise UsageError(
+            f"--fields takes {EVERY_FIELD!r} (every field of the kind), not {fields!r}"
+        )
+    if (not outputs and fields is None) or any(o not in OUTPUTS for o in outputs):
         raise UsageError(f"outputs are a list of {', '.join(OUTPUTS)}, not {list(requested)}")
     return outputs
 
 
-def table(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[str, np.ndarray]:
+def table(
+    records: np.ndarray,
+    outputs: Sequence[str],
+    degrees: bool,
+    fields: tuple[tuple[str, str], ...] = (),
+    every_field: bool = False,
+) -> dict[str, np.ndarray]:
     """Columns for the requested outputs, named with their units.
 
     Parameters
     ----------
     records : numpy structured array
-        Records of one kind, as `quatnav.vn.read` gives them (with ``line``).
+        Records of one kind, as `quatnav.vn.read` gives them (with ``line`` and ``offset``).
     outputs : sequence of {"ypr", "quat", "dcm", "rate"}
-        The column groups, in the order written.
+        The column groups, in the order written (may be empty with ``every_field``).
     degrees : bool
         Yaw, pitch and roll in degrees (``yaw_deg``, ...), else radians (``yaw_rad``).
+    fields : tuple of (str, str)
+        The records' ``(column, unit)``, as `quatnav.vn.Log.fields` (their time is
+        found from them).
+    every_field : bool, default False
+        Also ``offset`` and every field, named by `quatnav.vn.column_name`
+        (``yaw_deg``, ``mag_x_Gauss``), before the outputs; an output column that a
+        field already is (``yaw_deg``, ``qx``) is written once.
 
     Returns
     -------
     dict of str to ndarray
-        ``line``, then per output: ``yaw_deg, pitch_deg, roll_deg``; ``qx, qy, qz, qw``
-        (scalar last); ``c00 .. c22`` (row by row, ``v_body = C v_ref``);
+        ``line``; with ``every_field`` ``offset``; the record's time column when it has
+        a time (`quatnav.vn.RecordTime.column`: ``time_startup_ns`` as int64, ...); with
+        ``every_field`` every field; then per output: ``yaw_deg, pitch_deg, roll_deg``;
+        ``qx, qy, qz, qw`` (scalar last); ``c00 .. c22`` (row by row, ``v_body = C v_ref``);
         ``rate_x_rad_s, rate_y_rad_s, rate_z_rad_s``.
 
     Notes
@@ -157,13 +206,29 @@ def table(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[st
     else from its yaw, pitch and roll: the sensor's quaternion and DCM hold its
     attitude to float32 (about 1e-7), finer than the ASCII angles' 0.001 degrees.
     """
+    cols: dict[str, np.ndarray] = {"line": records["line"]}
+    if every_field:
+        cols["offset"] = records["offset"]
+    time = vn.record_time(records, fields)
+    if time.column is not None and time.values is not None:
+        cols[time.column] = time.values
+    if every_field:
+        for name, unit in fields:
+            cols.setdefault(vn.column_name(name, unit), records[name])
+    if outputs:
+        cols.update({k: v for k, v in _outputs(records, outputs, degrees).items() if k not in cols})
+    return cols
+
+
+def _outputs(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[str, np.ndarray]:
+    """The attitude and rate columns of `table`."""
     q = attitude_of(records)
     if q is None:
         raise UsageError("these records carry no attitude")
     own_q, own_C, own_ypr = _own(records, QUAT), _own_dcm(records), _own(records, YPR)
     unit = "deg" if degrees else "rad"
     names = records.dtype.names or ()
-    cols: dict[str, np.ndarray] = {"line": records["line"]}
+    cols: dict[str, np.ndarray] = {}
     for name in outputs:
         if name == "ypr":
             if own_ypr is not None:  # as printed, not round-tripped
@@ -250,12 +315,22 @@ def convert(
     message: str | None = None,
     allow_no_checksum: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
+    fields: str | None = None,
 ) -> LogSummary:
-    """Read one log, choose its message kind, write its `table`; raise `UsageError` on failure."""
+    """Read one log, choose its message kind, write its `table`; raise `UsageError` on failure.
+
+    ``fields="all"`` (`EVERY_FIELD`) writes every field of the kind too, and needs
+    ``message``: which kind's fields are wanted is the user's to say.
+    """
+    outputs = outputs_of(outputs, fields)
     log = read_log(path, allow_no_checksum, progress)
+    if fields is not None and message is None:
+        kinds = ", ".join(sorted(log.messages)) or "none"
+        raise UsageError(f"--fields {fields} needs --message KIND (the log has: {kinds})")
     kind = choose(log, message)
     records = log.messages[kind]
-    write(table(records, outputs, degrees), Path(output))
+    cols = table(records, outputs, degrees, log.fields[kind], every_field=fields is not None)
+    write(cols, Path(output))
     return LogSummary(
         path=str(path),
         output=str(output),

@@ -1,10 +1,11 @@
 """The ``quatnav`` command line: VectorNav logs into yaw/pitch/roll and friends.
 
-``quatnav info LOG`` summarizes a log; ``quatnav convert LOG -o OUT`` writes its
-attitude as CSV, NPZ or Parquet; ``quatnav plot LOG -o OUT.png`` draws yaw, pitch,
-roll and the angular rates against time; ``quatnav simulate -o LOG`` writes a
-realistic recording. A missing, empty or unreadable input, or a bad argument,
-prints one line and exits with status 2.
+``quatnav info LOG`` summarizes a log (per kind: records, sample rate, time span,
+fields); ``quatnav convert LOG -o OUT`` writes its attitude as CSV, NPZ or Parquet
+(``--message KIND --fields all``: every field of a kind); ``quatnav plot LOG -o
+OUT.png`` draws yaw, pitch, roll and the angular rates against time; ``quatnav
+simulate -o LOG`` writes a realistic recording. A missing, empty or unreadable input,
+or a bad argument, prints one line and exits with status 2.
 
 ``quatnav convert --port /dev/ttyUSB0 --baud 115200 -o -`` streams converted rows
 from a live sensor; ``quatnav demo`` runs all of it on a simulated recording.
@@ -13,6 +14,7 @@ from a live sensor; ``quatnav demo`` runs all of it on a simulated recording.
 from __future__ import annotations
 
 import argparse
+import csv
 import sys
 from pathlib import Path
 from typing import Any
@@ -28,6 +30,7 @@ from ._convert import (
     choose,
     convert,
     has_attitude,
+    matches,
     outputs_of,
     table,
 )
@@ -74,25 +77,75 @@ def _progress(path: str) -> ProgressBar | None:
 def cmd_info(args: argparse.Namespace) -> None:
     log = read_log(args.log, args.allow_no_checksum)
     print(f"{args.log}: {log.size} bytes")
-    print(log.report())
-    for name, records in log.messages.items():
-        if "time_startup" in (records.dtype.names or ()) and len(records) > 1:
-            dt = np.median(np.diff(records["time_startup"])) * 1e-9
-            if dt > 0:
-                print(f"{name}: sample rate {1 / dt:.6g} Hz (from time_startup)")
+    for kind in sorted(log.messages):
+        print(f"{kind}: {len(log.messages[kind])} records; {timing(log.time(kind))}")
+        fields = ", ".join(
+            f"{name} [{unit}]" if unit not in ("1", "", "text") else name
+            for name, unit in log.fields[kind]
+        )
+        print(f"  fields: {fields or 'none'}")
+    for line in log.rejections():
+        print(line)
 
 
-def _outputs(spec: str) -> list[str]:
+def _decimal(value: Any, unit: str) -> str:
+    """A time in seconds, exactly: ns integers as decimals, seconds as their shortest repr."""
+    if unit != "ns":
+        return f"{float(value)!r}".removesuffix(".0")
+    sign, ns = ("-" if value < 0 else ""), abs(int(value))
+    return f"{sign}{ns // 10**9}.{ns % 10**9:09d}".rstrip("0").rstrip(".")
+
+
+def timing(time: vn.RecordTime) -> str:
+    """The sample rate and time span of a kind, and the field they come from."""
+    if time.source is None:
+        return "no time (records keep their line and offset)"
+    span, rate = time.span, time.rate
+    if span is None:
+        return f"no {time.source} value"
+    if time.unit not in ("ns", "s"):  # serial_count: register 30 says what it counts
+        per = f"{rate:.6g} per unit" if rate is not None else "no increasing values"
+        return (
+            f"{per} of {time.source} (register 30 sets its unit); span {span[0]!r} .. {span[1]!r}"
+        )
+    hz = (
+        f"sample rate {rate:.6g} Hz"
+        if rate is not None
+        else "no sample rate (times do not increase)"
+    )
+    first, last, length = (_decimal(v, time.unit) for v in (span[0], span[1], span[1] - span[0]))
+    return f"{hz} from {time.source}; span {first} .. {last} s ({length} s)"
+
+
+def _outputs(spec: str | None, fields: str | None) -> list[str]:
+    if fields is not None:
+        outputs_of([], fields)  # a bad --fields is named as such
+    if spec is None:
+        return [] if fields is not None else ["ypr"]
     try:
-        return outputs_of(spec.split(","))
+        return outputs_of(spec.split(","), fields)
     except UsageError:
         raise UsageError(f"--to takes a comma-separated list of {', '.join(OUTPUTS)}") from None
 
 
-def _as_records(values: dict[str, float], line: int) -> np.ndarray:
-    """One live message as a one-row structured array, like those of vn.read."""
-    dtype = [(f, np.float64) for f in values] + [("line", np.int64)]
-    return np.array([(*values.values(), line)], dtype=dtype)
+def _as_records(rec: vn.Record) -> np.ndarray:
+    """One live message as a one-row structured array, like those of vn.read: integers
+    stay integers, text stays text."""
+
+    def dtype(v: Any) -> Any:
+        if isinstance(v, str):
+            return f"U{max(1, len(v))}"
+        return np.int64 if isinstance(v, int) else np.float64
+
+    values = {**rec.values, "offset": rec.offset, "line": rec.line}
+    return np.array([tuple(values.values())], dtype=[(f, dtype(v)) for f, v in values.items()])
+
+
+def _cell(v: Any) -> str:
+    """A CSV cell that reads back exactly: the shortest repr of a float."""
+    if isinstance(v, np.floating):
+        return repr(float(v))
+    return str(v.item() if isinstance(v, np.generic) else v)
 
 
 class _Port:
@@ -113,8 +166,14 @@ class _Port:
 
 
 def convert_live(args: argparse.Namespace) -> None:
-    """Stream converted CSV rows from a sensor on a serial port."""
-    outputs = _outputs(args.to)
+    """Stream converted CSV rows from a sensor on a serial port.
+
+    The rows are of one kind: ``--message``, else the first kind with attitude that
+    arrives; their columns are those of its first record.
+    """
+    outputs = _outputs(args.to, args.fields)
+    if args.fields is not None and args.message is None:
+        raise UsageError(f"--fields {args.fields} needs --message KIND")
     if args.output != "-" and Path(args.output).suffix.lower() != ".csv":
         raise UsageError("live output is CSV: -o OUT.csv, or -o - for standard output")
     try:
@@ -130,27 +189,32 @@ def convert_live(args: argparse.Namespace) -> None:
     except OSError as e:
         port.close()
         raise UsageError(f"cannot write {args.output!r}: {e.strerror or e}") from e
+    rows = csv.writer(out, lineterminator="\n")
     count = rejected = 0
+    kind, header = args.message, None
     try:
         for rec in vn.iter_messages(_Port(port, args.idle), args.allow_no_checksum, 256):
             if rec.kind == "rejected":
                 rejected += 1
                 continue
-            if args.message is not None and rec.name != args.message:
+            if kind is not None and not matches(rec.name, kind):
                 continue
-            records = _as_records(rec.values, rec.line)
-            if not has_attitude(records):
+            records = _as_records(rec)
+            if args.fields is None and not has_attitude(records):
                 continue
-            cols = table(records, outputs, degrees=not args.radians)
-            if count == 0:
-                print(",".join(cols), file=out)
-            print(
-                ",".join(
-                    repr(float(c[0])) if c.dtype.kind == "f" else str(c[0]) for c in cols.values()
-                ),
-                file=out,
-                flush=True,
+            kind = kind or rec.name
+            cols = table(
+                records,
+                outputs,
+                not args.radians,
+                vn.record_fields(rec),
+                every_field=args.fields is not None,
             )
+            if header is None:
+                header = list(cols)
+                rows.writerow(header)
+            rows.writerow([_cell(cols[c][0]) if c in cols else "" for c in header])
+            out.flush()
             count += 1
             if args.count is not None and count >= args.count:
                 break
@@ -161,7 +225,7 @@ def convert_live(args: argparse.Namespace) -> None:
         if out is not sys.stdout:
             out.close()
     print(
-        f"{args.output}: {count} records from {args.port}; {rejected} rejected runs",
+        f"{args.output}: {count} {kind or 'no'} records from {args.port}; {rejected} rejected runs",
         file=sys.stderr,
     )
 
@@ -174,11 +238,12 @@ def cmd_convert(args: argparse.Namespace) -> None:
     done = convert(
         args.log,
         args.output,
-        _outputs(args.to),
+        _outputs(args.to, args.fields),
         degrees=not args.radians,
         message=args.message,
         allow_no_checksum=args.allow_no_checksum,
         progress=_progress(args.log),
+        fields=args.fields,
     )
     print(
         f"{args.output}: {done.records} {done.message} records; "
@@ -202,9 +267,12 @@ def cmd_plot(args: argparse.Namespace) -> None:
         raise UsageError("plot needs matplotlib (pip install quatnav[io])") from e
     cols = table(records, ["ypr"], degrees=True)
     names = records.dtype.names or ()
-    if "time_startup" in names:
-        t = (records["time_startup"] - records["time_startup"][0]) * 1e-9
-    else:  # ASCII output carries no time: the sample rate gives it
+    time = log.time(message)
+    seconds = time.seconds
+    if seconds is not None and np.isfinite(seconds).all():
+        t = seconds - seconds[0]
+    else:  # no time in seconds: the sample rate gives it
+        seconds = None
         t = np.arange(len(records)) / args.rate
     has_rate = all(f in names for f in RATE)
     fig, axes = plt.subplots(
@@ -225,7 +293,7 @@ def cmd_plot(args: argparse.Namespace) -> None:
         ax.legend(loc="upper right")
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel(
-        "time [s]" if "time_startup" in names else f"time [s] at {args.rate:g} Hz"
+        f"time [s] from {time.source}" if seconds is not None else f"time [s] at {args.rate:g} Hz"
     )
     fig.tight_layout()
     try:
@@ -280,7 +348,9 @@ def cmd_demo(args: argparse.Namespace) -> None:
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="quatnav", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
-    info = sub.add_parser("info", help="message kinds, counts, sample rate, rejected records")
+    info = sub.add_parser(
+        "info", help="per kind: records, sample rate, time span, fields; rejected runs"
+    )
     info.add_argument("log")
     info.add_argument(
         "--allow-no-checksum",
@@ -293,14 +363,21 @@ def parser() -> argparse.ArgumentParser:
     conv.add_argument("-o", "--output", required=True, help="OUT.csv, OUT.npz or OUT.parquet")
     conv.add_argument(
         "--to",
-        default="ypr",
-        help="comma-separated: ypr, quat, dcm, rate (default ypr); each the record's own "
-        "values where it carries them, else computed from its quaternion, DCM or ypr",
+        help="comma-separated: ypr, quat, dcm, rate (default ypr, none with --fields); each "
+        "the record's own values where it carries them, else computed from its quaternion, "
+        "DCM or ypr",
+    )
+    conv.add_argument(
+        "--fields",
+        help="'all': every field of the --message kind, named with its unit (yaw_deg, "
+        "mag_x_Gauss, time_startup_ns), before any --to columns",
     )
     conv.add_argument("--radians", action="store_true", help="angles in radians (default degrees)")
     conv.add_argument(
         "--message",
-        help="the message kind to convert (default: the attitude kind with most records, e.g. YMR)",
+        help="the kind to convert, as quatnav info prints it (YMR, time.0001+imu.000e; a binary "
+        "kind's groups alone, time+imu, when unambiguous); default: the attitude kind with "
+        "most records",
     )
     conv.add_argument(
         "--allow-no-checksum",

@@ -417,11 +417,12 @@ def _convert_task(
     degrees: bool,
     message: str | None,
     allow_no_checksum: bool,
+    fields: str | None,
 ) -> LogSummary:
     """One log of `convert_logs`, on a worker: every failure becomes its summary's error."""
     try:
         Path(output).parent.mkdir(parents=True, exist_ok=True)
-        return convert(path, output, outputs, degrees, message, allow_no_checksum)
+        return convert(path, output, outputs, degrees, message, allow_no_checksum, fields=fields)
     except Exception as e:  # a fleet job goes on: the summary reports the log instead
         reason = str(e) if isinstance(e, UsageError) else f"{type(e).__name__}: {e}"
         return LogSummary(path, None, None, None, None, None, error=reason)
@@ -435,6 +436,7 @@ def convert_logs(
     scheduler: Any = None,
     message: str | None = None,
     allow_no_checksum: bool = False,
+    fields: str | None = None,
 ) -> list[LogSummary]:
     """Convert many VectorNav logs in parallel, one Parquet file each.
 
@@ -457,7 +459,9 @@ def convert_logs(
         roll, the quaternion ``qx, qy, qz, qw`` (scalar last), the DCM ``c00 .. c22``
         (``v_body = C v_ref``), the body rate in rad/s, each the record's own values
         where it carries them, else computed as ``quatnav convert`` does; always
-        also ``line``, each record's line in the log.
+        also ``line``, each record's line in the log, and the record's time when it
+        has one (``time_startup_ns``, an integer; `quatnav.vn.record_time`). Empty
+        (``()``) with ``fields``: the fields only.
     degrees : bool, default True
         Angles in degrees (``False``: radians, as ``--radians``).
     scheduler : distributed.Client, str or None, default None
@@ -466,10 +470,15 @@ def convert_logs(
         (``"threads"``, ``"processes"``, ``"synchronous"``), or None for dask's
         default (the active Client if there is one, else threads).
     message : str, optional
-        The message kind to convert in every log (default: per log, the attitude
-        kind with most records).
+        The message kind to convert in every log, as `quatnav.vn.read` and
+        ``quatnav info`` name it (or a binary kind's groups alone, ``"time+imu"``,
+        where a log has one kind of them); default: per log, the attitude kind with
+        most records.
     allow_no_checksum : bool, default False
         Accept messages sent with checksums off (``*XX``).
+    fields : {"all"}, optional
+        ``"all"``: also every field of the ``message`` kind, named with its unit
+        (``yaw_deg``, ``mag_x_Gauss``), as ``--fields all``; needs ``message``.
 
     Returns
     -------
@@ -484,7 +493,8 @@ def convert_logs(
     Raises
     ------
     ValueError
-        For an unknown output in ``to``, or two logs that would write the same file.
+        For an unknown output in ``to`` or ``fields`` other than ``"all"``, or two
+        logs that would write the same file.
 
     Examples
     --------
@@ -506,14 +516,16 @@ def convert_logs(
     ['line', 'yaw_deg', 'pitch_deg', 'roll_deg', 'qx']
     >>> shutil.rmtree(folder)
     """
-    outputs = outputs_of(to.split(",") if isinstance(to, str) else to)
+    outputs = outputs_of(to.split(",") if isinstance(to, str) else to, fields)
     logs = [os.fspath(p) for p in paths]
     targets = [os.path.join(os.fspath(out_dir), f"{Path(p).stem}.parquet") for p in logs]
     clashes = sorted(t for t, k in Counter(targets).items() if k > 1)
     if clashes:
         raise ValueError(f"several logs would be written to {', '.join(clashes)}")
     tasks = [
-        dask.delayed(_convert_task)(log, target, outputs, degrees, message, allow_no_checksum)
+        dask.delayed(_convert_task)(
+            log, target, outputs, degrees, message, allow_no_checksum, fields
+        )
         for log, target in zip(logs, targets, strict=True)
     ]
     return list(dask.compute(*tasks, scheduler=scheduler))

@@ -28,10 +28,14 @@ __all__ = [
     "FIELDS",
     "Log",
     "Record",
+    "RecordTime",
+    "column_name",
     "format_ascii",
     "format_binary",
     "iter_messages",
     "read",
+    "record_fields",
+    "record_time",
 ]
 
 _YPR = (("yaw", "deg"), ("pitch", "deg"), ("roll", "deg"))
@@ -133,7 +137,7 @@ _REJECTED_ROW = [(name, np.int64) for name in _ext.REJECTED_ROW]
 
 @dataclass(frozen=True)
 class Log:
-    """The records of a VectorNav log, by message, and what was rejected.
+    """The records of a VectorNav log, by message kind, and what was rejected.
 
     Attributes
     ----------
@@ -144,13 +148,15 @@ class Log:
         `ERROR_CODES`); ``"RRG5"``, ``"WRG6"``, ... for the read and write
         replies of each register without a message of its own (``count``, the
         number of fields it printed, and ``value1``.. up to the largest count,
-        NaN past a record's count or where a field is no decimal number); and ``"binary"``,
-        ``"binary_2"``, ... for binary packets, one per packet layout, with the
-        decoded fields of the common and attitude groups (``yaw``, ``qx``..``qw``,
-        ``c00``..``c22`` of the DCM with ``v_body = C v_ref``, times in ns, status
-        words and counts as integers; an attitude field that repeats a common one
-        gets the prefix ``attitude_``). Each also has ``offset`` (byte offset of the record in the
-        input) and ``line`` (its line number, from 1).
+        NaN past a record's count or where a field is no decimal number); and one
+        kind per binary packet layout, with its decoded fields (`BINARY_FIELDS`:
+        ``yaw``, ``qx``..``qw``, ``c00``..``c22`` of the DCM with ``v_body = C v_ref``,
+        times in ns, status words and counts as integers; a field that repeats
+        another group's gets its group's name as a prefix, ``attitude_yaw``). Each
+        also has ``offset`` (byte offset of the record in the input) and ``line``
+        (its line number, from 1). These kind names are the ones `iter_messages`,
+        ``quatnav info``, ``quatnav convert --message`` and
+        `quatnav.dask.convert_logs` use.
     fields : dict of str to tuple of (str, str)
         For each kind of `messages`, its columns but ``offset`` and ``line``, in order, each
         as ``(column, unit)``: the sensor's units (``"deg"``, ``"ns"``, ``"1"`` for counts,
@@ -167,15 +173,63 @@ class Log:
     rejected: np.ndarray
     size: int
 
-    def to_pandas(self, message: str) -> Any:
-        """The records of one message kind as a pandas DataFrame (pandas is optional)."""
+    def time(self, kind: str) -> RecordTime:
+        """The time of each record of ``kind`` and the field it comes from (`record_time`).
+
+        Examples
+        --------
+        >>> import quatnav.vn as vn
+        >>> packets = [vn.format_binary({"common.time_startup": 5_000_000 * k}) for k in range(5)]
+        >>> log = vn.read(b"".join(packets))
+        >>> (kind,) = log.messages
+        >>> t = log.time(kind)
+        >>> t.source, t.column, t.values, t.rate, t.span
+        ('time_startup', 'time_startup_ns', array([       0,  5000000, 10000000, 15000000, 20000000]), 200.0, (0, 20000000))
+        """  # noqa: E501
+        return record_time(self.messages[kind], self.fields[kind])
+
+    def columns(self, kind: str, units: bool = True) -> dict[str, np.ndarray]:
+        """Every column of ``kind``: ``line``, ``offset``, then its fields in order, named
+        with their units (`column_name`: ``yaw_deg``, ``rate_x_rad_s``, ``time_startup_ns``)
+        or, with ``units=False``, as in `messages` (``yaw``). Integer fields stay integers.
+
+        Examples
+        --------
+        >>> import quatnav.vn as vn
+        >>> log = vn.read(vn.format_ascii("YPR", [10.0, -2.5, 0.25]).encode())
+        >>> list(log.columns("YPR"))
+        ['line', 'offset', 'yaw_deg', 'pitch_deg', 'roll_deg']
+        """
+        records = self.messages[kind]
+        cols = {"line": records["line"], "offset": records["offset"]}
+        for name, unit in self.fields[kind]:
+            cols[column_name(name, unit) if units else name] = records[name]
+        return cols
+
+    def to_pandas(self, kind: str, units: bool = True) -> Any:
+        """The records of one kind as a pandas DataFrame (pandas is optional): the
+        `columns` of ``kind``, names with their units unless ``units=False``.
+
+        Examples
+        --------
+        >>> import quatnav.vn as vn
+        >>> log = vn.read(vn.format_ascii("YPR", [10.0, -2.5, 0.25]).encode())
+        >>> log.to_pandas("YPR")
+           line  offset  yaw_deg  pitch_deg  roll_deg
+        0     1       0     10.0       -2.5      0.25
+        """
         import pandas as pd
 
-        return pd.DataFrame.from_records(self.messages[message])
+        return pd.DataFrame(self.columns(kind, units))
 
     def report(self) -> str:
         """One line per message kind and per rejection reason, for people."""
         lines = [f"{name}: {len(a)} records" for name, a in sorted(self.messages.items())]
+        return "\n".join([*lines, *self.rejections()])
+
+    def rejections(self) -> list[str]:
+        """One line per rejection reason: runs, bytes and the first run's place."""
+        lines = []
         for reason in sorted(set(self.rejected["reason"])):
             runs = self.rejected[self.rejected["reason"] == reason]
             first = runs[0]
@@ -183,7 +237,7 @@ class Log:
                 f"rejected ({reason}): {len(runs)} runs, {int(runs['length'].sum())} bytes; "
                 f"first at byte {int(first['offset'])}, line {int(first['line'])}"
             )
-        return "\n".join(lines)
+        return lines
 
 
 # a kind's records and their columns with units, as `Log` holds them
@@ -559,3 +613,174 @@ def _record(event: tuple[Any, ...]) -> Record:
         return Record(kind, "binary", {f: rec[f].item() for f in fields}, offset, line, len(packet))
     _, reason, offset, length, line = event
     return Record(kind, REASONS.get(reason, f"code {reason}"), {}, offset, line, length)
+
+
+# ---- time of records, and columns named with their units ----
+
+# ns in a GPS week
+_WEEK_NS = 7 * 86_400 * 10**9
+# units that a column name leaves out: counts, status words, unitless values, text, unknown
+_NO_SUFFIX = ("1", "", "text")
+
+
+def column_name(name: str, unit: str) -> str:
+    """A field's column name with its unit: ``name_unit``, safe in CSV, NPZ and Parquet.
+
+    The unit is appended after ``_`` with ``^`` dropped, ``%`` spelled ``pct`` and every
+    other character but letters and digits (``/``) turned into ``_``; counts, status
+    words, unitless values and text (unit ``"1"``, ``""``, ``"text"``) keep their name.
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> [vn.column_name(*f) for f in [("yaw", "deg"), ("accel_x", "m/s^2"), ("qw", "1")]]
+    ['yaw_deg', 'accel_x_m_s2', 'qw']
+    >>> vn.column_name("rate_x", "rad/s"), vn.column_name("time_startup", "ns")
+    ('rate_x_rad_s', 'time_startup_ns')
+    """
+    if unit in _NO_SUFFIX:
+        return name
+    spelled = "".join(
+        c if c.isascii() and c.isalnum() else "_" for c in unit.replace("^", "").replace("%", "pct")
+    )
+    return f"{name}_{spelled.strip('_')}"
+
+
+class RecordTime(NamedTuple):
+    """The time of each record of one kind, and where it comes from (`record_time`)."""
+
+    #: the field it comes from: ``"time_startup"``, ``"time_gps"``, ``"gps_week+gps_tow"``,
+    #: ``"gps_tow"``, ``"serial_count"``; None when the records carry no time (they keep
+    #: their position, ``line`` and ``offset``)
+    source: str | None
+    #: the unit of `values`: ``"ns"``, ``"s"``, or ``""`` for ``serial_count``, which
+    #: register 30 (SerialCount) makes a count or a time
+    unit: str
+    #: each record's time in `unit`, exactly as decoded (binary times int64 ns), or None
+    values: np.ndarray | None
+    #: the column ``quatnav convert`` writes it as (``"time_startup_ns"``), or None
+    column: str | None
+
+    @property
+    def seconds(self) -> np.ndarray | None:
+        """`values` in seconds (float64), None without a time or of a unit not known."""
+        if self.values is None or self.unit not in ("ns", "s"):
+            return None
+        return self.values * 1e-9 if self.unit == "ns" else self.values.astype(np.float64)
+
+    @property
+    def interval(self) -> float | None:
+        """The median interval between consecutive timed records, in `unit`."""
+        if self.values is None:
+            return None
+        t = self.values[np.isfinite(self.values)] if self.values.dtype.kind == "f" else self.values
+        if len(t) < 2:
+            return None
+        return float(np.median(np.diff(t)))
+
+    @property
+    def rate(self) -> float | None:
+        """1 / `interval`: in Hz for ns and s, else per unit of `values`; None if not
+        positive (no time, one record, or times that do not increase)."""
+        dt = self.interval
+        if dt is None or not dt > 0:
+            return None
+        return (1e9 if self.unit == "ns" else 1.0) / dt
+
+    @property
+    def span(self) -> tuple[Any, Any] | None:
+        """The first and the last time, in `unit` (integers for ns), or None."""
+        if self.values is None:
+            return None
+        t = self.values[np.isfinite(self.values)] if self.values.dtype.kind == "f" else self.values
+        return (t[0].item(), t[-1].item()) if len(t) else None
+
+
+def record_time(records: np.ndarray, fields: tuple[tuple[str, str], ...]) -> RecordTime:
+    """The time of each record, from the first field of these that the kind carries.
+
+    1. ``time_startup`` (ns since the sensor started, binary), then ``time_gps`` (ns since
+       the GPS epoch, binary), then the Time group's ``gps_week`` and ``gps_tow`` (ns):
+       integers, exact (``gps_week * 604800 s + gps_tow``, in ``time_gps_ns``);
+    2. ``gps_tow`` in s, the GPS time of week that ASCII messages such as ``$VNINS`` print;
+    3. ``serial_count``, the ``,T`` trailer of ASCII messages: register 30 (SerialCount)
+       sets whether it counts SyncIn or SyncOut events or times them, so its unit is
+       ``""`` and its rate is per unit of it (NaN where a record did not print it);
+    4. else none: the records keep their position (``line`` and ``offset``).
+
+    Parameters
+    ----------
+    records : numpy structured array
+        The records of one kind, as in `Log.messages`.
+    fields : tuple of (str, str)
+        Their ``(column, unit)``, as in `Log.fields`.
+
+    Returns
+    -------
+    RecordTime
+        The source field, the unit, the values, the column ``quatnav convert`` writes,
+        and from them the sample rate (1 / median interval) and the span (first, last).
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> log = vn.read(vn.format_ascii("YPR", [10.0, -2.5, 0.25]).encode())
+    >>> vn.record_time(log.messages["YPR"], log.fields["YPR"])
+    RecordTime(source=None, unit='', values=None, column=None)
+    """
+    units = dict(fields)
+    for name in ("time_startup", "time_gps"):
+        if units.get(name) == "ns":
+            return RecordTime(name, "ns", records[name], column_name(name, "ns"))
+    if units.get("gps_tow") == "ns" and "gps_week" in units:
+        ns = records["gps_week"].astype(np.int64) * _WEEK_NS + records["gps_tow"]
+        return RecordTime("gps_week+gps_tow", "ns", ns, "time_gps_ns")
+    if units.get("gps_tow") == "s":
+        return RecordTime("gps_tow", "s", records["gps_tow"], "gps_tow_s")
+    if "serial_count" in units:
+        unit = units["serial_count"]
+        return RecordTime("serial_count", unit, records["serial_count"], "serial_count")
+    return RecordTime(None, "", None, None)
+
+
+# every column's unit in the tables of the two protocols, for records of a live stream
+def _units(tables: Any) -> dict[str, str]:
+    units: dict[str, str] = {}
+    for entry in tables.values():
+        for column, unit in entry:
+            units.setdefault(column, unit)
+    return units
+
+
+_ASCII_UNITS = {
+    **_units(FIELDS),
+    "code": "1",
+    "meaning": "text",
+    "count": "1",
+    "serial_status": "1",
+    "serial_count": "",
+}
+_BINARY_UNITS = _units(BINARY_FIELDS)
+
+
+def record_fields(record: Record) -> tuple[tuple[str, str], ...]:
+    """The ``(column, unit)`` of a live record's values, as `Log.fields` gives them for
+    its kind: the units of `FIELDS` or `BINARY_FIELDS` (a group-prefixed column,
+    ``attitude_yaw``, has its field's), ``""`` for a column neither names.
+
+    Examples
+    --------
+    >>> import io
+    >>> import quatnav.vn as vn
+    >>> (rec,) = vn.iter_messages(io.BytesIO(vn.format_binary({"common.time_startup": 7})))
+    >>> vn.record_fields(rec)
+    (('time_startup', 'ns'),)
+    """
+    units = _BINARY_UNITS if record.kind == "binary" else _ASCII_UNITS
+    out = []
+    for column in record.values:
+        unit = units.get(column)
+        if unit is None and "_" in column:
+            unit = units.get(column.split("_", 1)[1])
+        out.append((column, "" if unit is None else unit))
+    return tuple(out)
