@@ -620,3 +620,162 @@ def test_mixed_stream_is_independent_of_threads_and_chunks(
     assert len(one.messages["ERR"]) == 20_000 and len(one.messages["WRG6"]) == 20_000
     monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
     _same(vn.read(data, threads=threads), one)
+
+
+# -- Log methods: the time of records, columns named with their units ---------------------
+
+
+def timed_packets(n: int, start_ns: int, step_ns: int, field: str = "common.time_startup") -> bytes:
+    """n packets with a time field and a quaternion, times start_ns + k step_ns."""
+    q = simulate.trajectory(n / 100, 100)[1][:n]
+    return b"".join(
+        vn.format_binary({field: start_ns + k * step_ns, "common.quaternion": q[k]})
+        for k in range(n)
+    )
+
+
+def only_kind(log: vn.Log) -> str:
+    (kind,) = log.messages
+    return kind
+
+
+def test_log_time_of_binary_time_startup_is_exact_ns() -> None:
+    """100 Hz time_startup from 1 s: 100 Hz, span 1 .. 1.99 s, the ns integers kept."""
+    log = vn.read(timed_packets(100, 1_000_000_000, 10_000_000))
+    t = log.time(only_kind(log))
+    assert (t.source, t.unit, t.column) == ("time_startup", "ns", "time_startup_ns")
+    assert t.values.dtype == np.int64
+    np.testing.assert_array_equal(t.values, 1_000_000_000 + 10_000_000 * np.arange(100))
+    assert t.rate == 100.0 and t.interval == 10_000_000.0
+    assert t.span == (1_000_000_000, 1_990_000_000) and isinstance(t.span[0], int)
+    np.testing.assert_array_equal(t.seconds, t.values * 1e-9)
+
+
+def test_log_time_beyond_2_53_ns_stays_exact() -> None:
+    """GPS time in ns since 1980 is past 2^53 from 2265 on; a sensor up for 105 days
+    is past it in time_startup: the integers must not pass through a double."""
+    start = 2**60 + 1
+    log = vn.read(timed_packets(3, start, 2_500_000, "common.time_gps"))
+    t = log.time(only_kind(log))
+    assert t.source == "time_gps" and t.column == "time_gps_ns"
+    assert [int(v) for v in t.values] == [start, start + 2_500_000, start + 5_000_000]
+    assert t.rate == 400.0 and t.span == (start, start + 5_000_000)
+
+
+def test_log_time_prefers_time_startup_to_time_gps() -> None:
+    packet = vn.format_binary({"common.time_startup": 5, "common.time_gps": 7})
+    log = vn.read(packet * 2)
+    assert log.time(only_kind(log)).source == "time_startup"
+
+
+def test_log_time_without_a_time_field_keeps_positions() -> None:
+    log = vn.read(("".join(vn.format_ascii("YPR", [k, 0, 0]) for k in range(3))).encode())
+    t = log.time("YPR")
+    assert t == vn.RecordTime(None, "", None, None)
+    assert t.rate is None and t.span is None and t.seconds is None
+
+
+def records_of(fields: tuple[tuple[str, str], ...], rows: list[tuple]) -> np.ndarray:
+    """Records as vn.read gives them: floats, but for the ns and count integers."""
+
+    def kind(unit: str, name: str) -> type:
+        return np.int64 if unit == "ns" or name == "gps_week" else np.float64
+
+    dtype = [(n, kind(u, n)) for n, u in fields] + [("offset", np.int64), ("line", np.int64)]
+    return np.array([(*r, 0, k + 1) for k, r in enumerate(rows)], dtype=dtype)
+
+
+def test_record_time_of_the_gps_week_and_time_of_week_in_ns() -> None:
+    """The Time group's GpsWeek and GpsTow: absolute GPS time in ns, across a week's end."""
+    fields = (("gps_tow", "ns"), ("gps_week", "1"), ("yaw", "deg"))
+    week_ns = 604_800 * 10**9
+    rows = [(week_ns - 10_000_000, 2300, 0.0), (0, 2301, 0.0), (10_000_000, 2301, 0.0)]
+    t = vn.record_time(records_of(fields, rows), fields)
+    assert (t.source, t.unit, t.column) == ("gps_week+gps_tow", "ns", "time_gps_ns")
+    assert [int(v) for v in t.values] == [
+        2301 * week_ns - 10_000_000 + k * 10_000_000 for k in range(3)
+    ]
+    assert t.rate == 100.0
+
+
+def test_record_time_of_an_ascii_time_of_week_in_s() -> None:
+    fields = (("gps_tow", "s"), ("week", "1"), ("yaw", "deg"))
+    rows = [(345_600.25, 2301, 1.0), (345_600.5, 2301, 2.0), (345_600.75, 2301, 3.0)]
+    t = vn.record_time(records_of(fields, rows), fields)
+    assert (t.source, t.unit, t.column) == ("gps_tow", "s", "gps_tow_s")
+    assert t.rate == 4.0 and t.span == (345_600.25, 345_600.75)
+
+
+def test_record_time_of_the_serial_count_trailer_has_no_unit() -> None:
+    """The ,T trailer counts or times as register 30 says: a rate per unit of it, no
+    seconds; a record without it (NaN) is left out of the interval and span."""
+    fields = (("yaw", "deg"), ("serial_status", "1"), ("serial_count", ""))
+    rows = [(1.0, 0.0, np.nan), (1.0, 0.0, 1000.0), (1.0, 0.0, 1020.0), (1.0, 0.0, 1040.0)]
+    t = vn.record_time(records_of(fields, rows), fields)
+    assert (t.source, t.unit, t.column) == ("serial_count", "", "serial_count")
+    assert t.seconds is None and t.rate == 0.05 and t.span == (1000.0, 1040.0)
+
+
+@pytest.mark.parametrize(
+    ("field", "column"),
+    [
+        (("yaw", "deg"), "yaw_deg"),
+        (("accel_x", "m/s^2"), "accel_x_m_s2"),
+        (("rate_x", "rad/s"), "rate_x_rad_s"),
+        (("mag_x", "Gauss"), "mag_x_Gauss"),
+        (("temperature", "degC"), "temperature_degC"),
+        (("time_startup", "ns"), "time_startup_ns"),
+        (("qw", "1"), "qw"),
+        (("value1", ""), "value1"),
+        (("meaning", "text"), "meaning"),
+        (("fix", "%"), "fix_pct"),
+    ],
+)
+def test_column_name_appends_a_safe_unit(field: tuple[str, str], column: str) -> None:
+    assert vn.column_name(*field) == column
+    assert column.replace("_", "").isalnum()
+
+
+def test_to_pandas_names_columns_with_units_and_keeps_integers() -> None:
+    packets = b"".join(
+        vn.format_binary(
+            {
+                "common.time_startup": 2**62 + k,
+                "common.yaw_pitch_roll": [10.0 + k, -2.0, 0.5],
+                "common.ins_status": 0x1234 + k,
+            }
+        )
+        for k in range(3)
+    )
+    log = vn.read(packets)
+    kind = only_kind(log)
+    df = log.to_pandas(kind)
+    assert list(df.columns) == [
+        "line", "offset", "time_startup_ns", "yaw_deg", "pitch_deg", "roll_deg", "ins_status"
+    ]  # fmt: skip
+    assert df["time_startup_ns"].dtype == np.int64 and df["ins_status"].dtype == np.int64
+    assert list(df["time_startup_ns"]) == [2**62, 2**62 + 1, 2**62 + 2]
+    assert list(df["ins_status"]) == [0x1234, 0x1235, 0x1236]
+    assert list(df["yaw_deg"]) == [10.0, 11.0, 12.0]
+    assert list(df["offset"]) == [0, 28, 56]  # 4 header bytes, 22 of payload, the CRC
+    plain = log.to_pandas(kind, units=False)
+    assert list(plain.columns) == ["line", "offset", *(f for f, _ in log.fields[kind])]
+
+
+def test_record_fields_of_a_live_record_are_those_of_read() -> None:
+    """What a live record's values are in, named as vn.read names that kind's fields."""
+    ymr = vn.format_ascii("YMR", [1.0, 2.0, 3.0, 0.1, 0.2, 0.3, 0.0, 0.0, -9.8, 0.01, 0.02, 0.03])
+    packet = vn.format_binary(
+        {
+            "common.time_startup": 1,
+            "common.yaw_pitch_roll": [1.0, 2.0, 3.0],
+            "attitude.yaw_pitch_roll": [1.0, 2.0, 3.0],
+            "attitude.dcm": np.eye(3),
+        }
+    )
+    data = ymr.encode() + packet + vn.format_ascii("ERR", [3]).encode()
+    log = vn.read(data)
+    live = [r for r in vn.iter_messages(io.BytesIO(data)) if r.kind != "rejected"]
+    assert sorted(r.name for r in live) == sorted(log.messages)
+    for rec in live:
+        assert vn.record_fields(rec) == log.fields[rec.name], rec.name
