@@ -6,6 +6,7 @@ import io
 import os
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -350,3 +351,315 @@ def test_bad_thread_count_is_one_error_line(log_file: Path) -> None:
     assert done.returncode == 2 and "Traceback" not in done.stderr
     last = done.stderr.strip().splitlines()[-1]
     assert last == "quatnav: error: QUATNAV_NUM_THREADS must be a positive integer, not 'two'"
+
+
+# -- info per kind, convert's time column and --fields all, one naming -------------------
+
+
+def packets_100hz(n: int = 100) -> bytes:
+    """n packets at 100 Hz from time_startup 1 s, with the sensor's quaternion and rates."""
+    _, q, omega = simulate.trajectory(n / 100, 100)
+    return b"".join(
+        vn.format_binary(
+            {
+                "common.time_startup": 1_000_000_000 + 10_000_000 * k,
+                "common.quaternion": q[k],
+                "common.angular_rate": omega[k],
+                "common.ins_status": k,
+            }
+        )
+        for k in range(n)
+    )
+
+
+def several_kinds() -> bytes:
+    """YMR, QTN, ERR and register replies interleaved with binary packets."""
+    ymr = [0.2, 0.01, 0.45, 0.0, 0.0, -9.81, 0.01, -0.02, 0.03]
+    text = "".join(
+        vn.format_ascii("YMR", [10.0 * k, 1.0, -1.0, *ymr])
+        + vn.format_ascii("QTN", [0.0, 0.0, 0.0, 1.0])
+        for k in range(5)
+    )
+    text += vn.format_ascii("ERR", [3]) + vn.format_ascii("RRG5", [115200])
+    return packets_100hz(20) + text.encode() + packets_100hz(3)
+
+
+def test_info_prints_rate_span_and_fields_per_kind(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "100hz.bin"
+    log.write_bytes(packets_100hz() + b"logger text\r\n")
+    assert main(["info", str(log)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    read = vn.read(log)
+    (kind,) = read.messages
+    assert lines == [
+        f"{log}: {log.stat().st_size} bytes",
+        f"{kind}: 100 records; sample rate 100 Hz from time_startup; span 1 .. 1.99 s (0.99 s)",
+        "  fields: time_startup [ns], qx, qy, qz, qw, rate_x [rad/s], rate_y [rad/s], "
+        "rate_z [rad/s], ins_status",
+        # 44 bytes a packet; some hold a 0x0A byte, which the line count counts
+        f"rejected (garbage): 1 runs, 13 bytes; first at byte 4400, "
+        f"line {int(read.rejected['line'][0])}",
+    ]
+
+
+def test_info_orders_kinds_and_says_which_have_no_time(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "mixed.log"
+    log.write_bytes(several_kinds())
+    assert main(["info", str(log)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    kinds = sorted(vn.read(log).messages)
+    heads = [line.split(":")[0] for line in out[1:] if not line.startswith(" ")]
+    assert heads == kinds  # sorted, no rejected run
+    by_kind = dict(zip(heads, [line for line in out[1:] if not line.startswith(" ")], strict=True))
+    assert by_kind["YMR"] == "YMR: 5 records; no time (records keep their line and offset)"
+    assert by_kind["ERR"].startswith("ERR: 1 records; no time")
+    assert "  fields: code, meaning" in out and "  fields: qx, qy, qz, qw" in out
+    assert "  fields: count, value1" in out
+
+
+def test_real_capture_info_lists_the_ymr_fields(vectornav_dir: Path) -> None:
+    done = run_cli("info", str(vectornav_dir / "vn100-rugged-ymr" / "0513test.txt"))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[1:3] == [
+        "YMR: 3902 records; no time (records keep their line and offset)",
+        "  fields: yaw [deg], pitch [deg], roll [deg], mag_x [Gauss], mag_y [Gauss], "
+        "mag_z [Gauss], accel_x [m/s^2], accel_y [m/s^2], accel_z [m/s^2], rate_x [rad/s], "
+        "rate_y [rad/s], rate_z [rad/s]",
+    ]
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    if path.suffix == ".csv":
+        return pd.read_csv(path)
+    if path.suffix == ".npz":
+        return pd.DataFrame(dict(np.load(path)))
+    return pd.read_parquet(path)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz", ".parquet"])
+def test_convert_writes_the_records_time_exactly(tmp_path: Path, suffix: str) -> None:
+    """time_startup_ns, an integer column right after line, in every output type."""
+    start = 2**60  # past 2^53: a double would round it
+    log = tmp_path / "t.bin"
+    _, q, _ = simulate.trajectory(0.1, 100)
+    log.write_bytes(
+        b"".join(
+            vn.format_binary(
+                {"common.time_startup": start + 10_000_000 * k, "common.quaternion": qk}
+            )
+            for k, qk in enumerate(q)
+        )
+    )
+    out = tmp_path / f"t{suffix}"
+    assert main(["convert", str(log), "-o", str(out), "--to", "quat"]) == 0
+    got = read_table(out)
+    assert list(got.columns) == ["line", "time_startup_ns", "qx", "qy", "qz", "qw"]
+    assert got["time_startup_ns"].dtype == np.int64
+    assert [int(v) for v in got["time_startup_ns"]] == [start + 10_000_000 * k for k in range(10)]
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz", ".parquet"])
+def test_convert_fields_all_writes_every_field_with_units(tmp_path: Path, suffix: str) -> None:
+    log = tmp_path / "both.log"
+    log.write_bytes(several_kinds())
+    read = vn.read(log)
+    kind = next(k for k in read.messages if "time_startup" in read.messages[k].dtype.names)
+    out = tmp_path / f"all{suffix}"
+    assert main(["convert", str(log), "-o", str(out), "--message", kind, "--fields", "all"]) == 0
+    got = read_table(out)
+    records = read.messages[kind]
+    assert list(got.columns) == [
+        "line", "offset", "time_startup_ns", "qx", "qy", "qz", "qw",
+        "rate_x_rad_s", "rate_y_rad_s", "rate_z_rad_s", "ins_status",
+    ]  # fmt: skip
+    assert len(got) == 23
+    for column, (name, _unit) in zip(got.columns[3:], read.fields[kind][1:], strict=True):
+        np.testing.assert_array_equal(got[column].to_numpy(), records[name])
+    for column in ("line", "offset", "time_startup_ns", "ins_status"):
+        assert got[column].dtype == np.int64, column
+    np.testing.assert_array_equal(got["offset"], records["offset"])
+    pd.testing.assert_frame_equal(got, read.to_pandas(kind), check_dtype=suffix != ".csv")
+
+
+def test_convert_fields_all_beside_to(tmp_path: Path) -> None:
+    """--fields all --to ypr,quat: the fields, then what they lack (yaw_deg from the
+    quaternion); qx is the record's own, written once."""
+    log = tmp_path / "100hz.bin"
+    log.write_bytes(packets_100hz(10))
+    (kind,) = vn.read(log).messages
+    out = tmp_path / "all.parquet"
+    args = ["convert", str(log), "-o", str(out), "--message", kind, "--fields", "all"]
+    assert main([*args, "--to", "ypr,quat"]) == 0
+    got = pd.read_parquet(out)
+    assert list(got.columns)[-3:] == ["yaw_deg", "pitch_deg", "roll_deg"]
+    assert list(got.columns).count("qx") == 1
+    q = got[["qx", "qy", "qz", "qw"]].to_numpy()
+    np.testing.assert_array_equal(
+        got[["yaw_deg", "pitch_deg", "roll_deg"]].to_numpy(), qn.quat_to_ypr(q, degrees=True)
+    )
+
+
+def test_real_capture_fields_all(vectornav_dir: Path, tmp_path: Path) -> None:
+    path = vectornav_dir / "vn100-rugged-ymr" / "0513test.txt"
+    out = tmp_path / "all.csv"
+    done = run_cli("convert", str(path), "-o", str(out), "--message", "YMR", "--fields", "all")
+    assert done.returncode == 0, done.stderr
+    got = pd.read_csv(out)
+    ymr = vn.read(path).messages["YMR"]
+    assert list(got.columns[:5]) == ["line", "offset", "yaw_deg", "pitch_deg", "roll_deg"]
+    assert list(got.columns[-3:]) == ["rate_x_rad_s", "rate_y_rad_s", "rate_z_rad_s"]
+    assert "accel_z_m_s2" in got.columns and "mag_x_Gauss" in got.columns
+    np.testing.assert_array_equal(got["accel_z_m_s2"], ymr["accel_z"])
+    np.testing.assert_array_equal(got["line"], ymr["line"])
+    assert len(got) == 3902
+
+
+def test_one_naming_of_kinds_everywhere(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """vn.read, vn.iter_messages, quatnav info, convert and convert_logs name the kinds of
+    a log with several the same."""
+    import quatnav.dask as qd
+
+    log = tmp_path / "kinds.log"
+    log.write_bytes(several_kinds())
+    kinds = set(vn.read(log).messages)
+    assert len(kinds) == 5
+    with open(log, "rb") as f:
+        assert {r.name for r in vn.iter_messages(f) if r.kind != "rejected"} == kinds
+    assert main(["info", str(log)]) == 0
+    printed = capsys.readouterr().out.splitlines()[1:]
+    assert {line.split(":")[0] for line in printed if not line.startswith(" ")} == kinds
+    for kind in sorted(kinds):
+        out = tmp_path / "k.csv"
+        assert (
+            main(["convert", str(log), "-o", str(out), "--message", kind, "--fields", "all"]) == 0
+        )
+        assert f" {kind} records;" in capsys.readouterr().err
+        (s,) = qd.convert_logs(
+            [log], tmp_path / "dask", to=(), message=kind, fields="all", scheduler="sync"
+        )
+        assert s.message == kind and s.error is None
+        pd.testing.assert_frame_equal(
+            pd.read_parquet(s.output), pd.read_csv(out), check_dtype=False
+        )
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--message", "NOPE"], "no NOPE records (the log has: "),
+        (["--fields", "all"], "--fields all needs --message KIND (the log has: "),
+        (["--message", "YMR", "--fields", "some"], "--fields takes 'all'"),
+        (["--message", "YMR", "--fields", "all", "--to", "euler"], "--to takes"),
+        (["--message", "ERR"], "these records carry no attitude"),
+    ],
+)
+def test_kind_and_fields_errors_are_one_line(args: list[str], message: str, tmp_path: Path) -> None:
+    log = tmp_path / "kinds.log"
+    log.write_bytes(several_kinds())
+    done = run_cli("convert", str(log), "-o", str(tmp_path / "x.csv"), *args)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+    assert message in done.stderr
+    if "the log has" in message:
+        assert ", ".join(sorted(vn.read(log).messages)) in done.stderr
+
+
+def fake_log(kinds: list[str]) -> vn.Log:
+    """A Log with binary kinds named by content, as vn.read names them."""
+    ypr = np.zeros(
+        2, [("yaw", "f8"), ("pitch", "f8"), ("roll", "f8"), ("offset", "i8"), ("line", "i8")]
+    )
+    ypr["line"] = [1, 2]
+    fields = (("yaw", "deg"), ("pitch", "deg"), ("roll", "deg"))
+    rejected = np.empty(0, [("offset", "i8"), ("length", "i8"), ("line", "i8"), ("reason", "U30")])
+    return vn.Log({k: ypr for k in kinds}, {k: fields for k in kinds}, rejected, 100)
+
+
+def test_message_by_groups_alone_or_an_ambiguity_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--message time+attitude picks time.0001+attitude.0002 when it is the only kind
+    with those groups; beside time.0003+attitude.0002 it is an error naming both."""
+    log = tmp_path / "any.bin"
+    log.write_bytes(b"x")
+    out = tmp_path / "x.csv"
+    monkeypatch.setattr(vn, "read", lambda *a, **k: fake_log(["time.0001+attitude.0002", "YMR"]))
+    assert main(["convert", str(log), "-o", str(out), "--message", "time+attitude"]) == 0
+    assert "2 time.0001+attitude.0002 records" in capsys.readouterr().err
+    both = ["time.0001+attitude.0002", "time.0003+attitude.0002"]
+    monkeypatch.setattr(vn, "read", lambda *a, **k: fake_log(both))
+    assert main(["convert", str(log), "-o", str(out), "--message", "time+attitude"]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "quatnav: error: time+attitude is ambiguous: the log has "
+        "time.0001+attitude.0002, time.0003+attitude.0002\n"
+    )
+    assert main(["convert", str(log), "-o", str(out), "--message", both[1]]) == 0
+
+
+class _FakeSerial:
+    """A serial port that plays bytes, then stays silent (pyserial's interface)."""
+
+    data = b""
+
+    def __init__(self, port: str, baud: int, timeout: float) -> None:
+        self.stream, self.timeout = io.BytesIO(self.data), timeout
+
+    @property
+    def in_waiting(self) -> int:
+        return len(self.data) - self.stream.tell()
+
+    def read(self, n: int) -> bytes:
+        return self.stream.read(n)
+
+    def close(self) -> None:
+        pass
+
+
+@pytest.fixture
+def fake_port(monkeypatch: pytest.MonkeyPatch) -> Callable[[bytes], None]:
+    import types
+
+    def play(data: bytes) -> None:
+        module = types.ModuleType("serial")
+        module.Serial = type("Serial", (_FakeSerial,), {"data": data})  # type: ignore[attr-defined]
+        module.SerialException = OSError  # type: ignore[attr-defined]
+        monkeypatch.setitem(sys.modules, "serial", module)
+
+    return play
+
+
+def test_live_port_writes_the_time_and_every_field(
+    fake_port: Callable[[bytes], None], tmp_path: Path
+) -> None:
+    """The live path writes what convert writes of a file: the time column, and with
+    --fields all every field, integers as integers."""
+    data = several_kinds()
+    fake_port(data)
+    read = vn.read(data)
+    kind = next(k for k in read.messages if "time_startup" in read.messages[k].dtype.names)
+    live, whole = tmp_path / "live.csv", tmp_path / "whole.csv"
+    port = ["--port", "fake", "--idle", "0.1"]
+    assert main(["convert", *port, "-o", str(live), "--to", "quat"]) == 0
+    got = pd.read_csv(live)
+    assert list(got.columns) == ["line", "time_startup_ns", "qx", "qy", "qz", "qw"]
+    assert len(got) == 23  # the first attitude kind only, not the YMR and QTN between
+    np.testing.assert_array_equal(got["time_startup_ns"], read.messages[kind]["time_startup"])
+    fields = ["--message", kind, "--fields", "all"]
+    assert main(["convert", *port, "-o", str(live), *fields]) == 0
+    (tmp_path / "kinds.log").write_bytes(data)
+    assert main(["convert", str(tmp_path / "kinds.log"), "-o", str(whole), *fields]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(live), pd.read_csv(whole))
+    assert pd.read_csv(live)["time_startup_ns"].dtype == np.int64
+
+
+def test_live_port_fields_all_needs_a_kind(
+    fake_port: Callable[[bytes], None], tmp_path: Path
+) -> None:
+    fake_port(b"")
+    out = tmp_path / "x.csv"
+    assert main(["convert", "--port", "fake", "-o", str(out), "--fields", "all"]) == 2
