@@ -16,7 +16,7 @@ import pytest
 
 import quatnav as qn
 import quatnav.vn as vn
-from quatnav._convert import DCM, QUAT, YPR, UsageError, choose, convert, read_log
+from quatnav._convert import DCM, QUAT, YPR, UsageError, choose, convert, read_log, table
 
 # what a record's own fields are called (the readers' names)
 OWN = {"quat": QUAT, "dcm": DCM, "ypr": YPR}
@@ -250,3 +250,63 @@ def test_convert_vn310_export_keeps_the_sensors_dcm(vectornav_dir: Path, tmp_pat
             assert np.max(qn.angle_between(got[list(QUAT)].to_numpy(), sensor_q)) < 2e-7
             ypr_got = got[[f"{a}_deg" for a in YPR]].to_numpy()
             assert np.max(np.abs(ypr_got - wire["attitude.yaw_pitch_roll"])) < 3e-5
+
+
+def kinds_log(kinds: dict[str, int]) -> vn.Log:
+    """A Log with the given kinds (binary ones named by content) and record counts."""
+    fields = (("time_startup", "ns"), ("yaw", "deg"), ("pitch", "deg"), ("roll", "deg"))
+    dtype = [("time_startup", "i8"), ("yaw", "f8"), ("pitch", "f8"), ("roll", "f8")]
+    messages = {}
+    for kind, n in kinds.items():
+        a = np.zeros(n, [*dtype, ("offset", "i8"), ("line", "i8")])
+        a["time_startup"] = 10_000_000 * np.arange(n)
+        messages[kind] = a
+    rejected = np.empty(0, [("offset", "i8"), ("length", "i8"), ("line", "i8"), ("reason", "U30")])
+    return vn.Log(messages, {k: fields for k in kinds}, rejected, 1)
+
+
+def test_choose_a_kind_by_name_or_groups() -> None:
+    log = kinds_log({"time.0001+attitude.0002": 3, "common.0001": 5, "YMR": 4})
+    assert choose(log, "YMR") == "YMR"
+    assert choose(log, "time.0001+attitude.0002") == "time.0001+attitude.0002"
+    assert choose(log, "time+attitude") == "time.0001+attitude.0002"
+    assert choose(log, "common") == "common.0001"
+    assert choose(log, None) == "common.0001"  # most records
+    with pytest.raises(UsageError, match=r"^no time records \(the log has: YMR, common.0001, "):
+        choose(log, "time")
+    two = kinds_log({"time.0001+attitude.0002": 3, "time.0003+attitude.0002": 3})
+    with pytest.raises(UsageError, match=r"time\+attitude is ambiguous: the log has time\.0001"):
+        choose(two, "time+attitude")
+    assert choose(two, None) == "time.0001+attitude.0002"  # the first in sorted order
+
+
+def test_table_columns_line_time_fields_then_outputs() -> None:
+    log = kinds_log({"time.0001+attitude.0002": 3})
+    ((kind, records),) = log.messages.items()
+    cols = table(records, ["quat", "ypr"], True, log.fields[kind], every_field=True)
+    assert list(cols) == [
+        "line", "offset", "time_startup_ns", "yaw_deg", "pitch_deg", "roll_deg",
+        "qx", "qy", "qz", "qw",
+    ]  # fmt: skip
+    assert cols["time_startup_ns"].dtype == np.int64
+    np.testing.assert_array_equal(cols["time_startup_ns"], [0, 10_000_000, 20_000_000])
+    cols = table(records, ["ypr"], False, log.fields[kind])
+    assert list(cols) == ["line", "time_startup_ns", "yaw_rad", "pitch_rad", "roll_rad"]
+    assert list(table(records, ["ypr"], True)) == ["line", "yaw_deg", "pitch_deg", "roll_deg"]
+
+
+def test_convert_every_field_of_a_kind_without_attitude(tmp_path: Path) -> None:
+    """--fields all takes any kind: the sensor's errors, with their codes and meanings."""
+    log = tmp_path / "err.log"
+    log.write_bytes((vn.format_ascii("ERR", [3]) + vn.format_ascii("ERR", [12])).encode())
+    out = tmp_path / "err.parquet"
+    done = convert(log, out, [], degrees=True, message="ERR", fields="all")
+    assert (done.message, done.records) == ("ERR", 2)
+    got = pd.read_parquet(out)
+    assert list(got.columns) == ["line", "offset", "code", "meaning"]
+    assert list(got["code"]) == [3, 12] and got["code"].dtype == np.int64
+    assert list(got["meaning"]) == [vn.ERROR_CODES[3], vn.ERROR_CODES[12]]
+    with pytest.raises(UsageError, match="these records carry no attitude"):
+        convert(log, out, ["ypr"], degrees=True, message="ERR", fields="all")
+    with pytest.raises(UsageError, match="outputs are a list"):
+        convert(log, out, [], degrees=True, message="ERR")

@@ -359,3 +359,29 @@ def test_cluster_example_runs_locally(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     assert "20000 attitudes in 1 blocks" in run.stdout
     assert len(list((tmp_path / "parquet").glob("*.parquet"))) == 6
+
+
+def test_convert_logs_every_field_is_quatnav_convert(logs: list[Path], tmp_path: Path) -> None:
+    """fields="all" writes what --message KIND --fields all writes, integers kept; a
+    log without that kind, or no message, is reported."""
+    binary = logs[2]
+    (kind,) = vn.read(binary).messages
+    summaries = qd.convert_logs(
+        [binary, logs[0]], tmp_path / "out", to=(), message=kind, fields="all", scheduler="sync"
+    )
+    s, missing = summaries
+    reference = tmp_path / "reference.parquet"
+    args = ["convert", str(binary), "-o", str(reference), "--message", kind, "--fields", "all"]
+    assert main(args) == 0
+    got, expected = pd.read_parquet(s.output), pd.read_parquet(reference)
+    pd.testing.assert_frame_equal(got, expected)
+    assert list(got.columns[:3]) == ["line", "offset", "time_startup_ns"]
+    assert got["time_startup_ns"].dtype == np.int64 and "mag_x_Gauss" in got.columns
+    assert s.message == kind and s.records == 1000
+    assert missing.output is None and missing.error.startswith(f"no {kind} records")
+    (s,) = qd.convert_logs([binary], tmp_path, to=(), fields="all", scheduler="sync")
+    assert s.error.startswith("--fields all needs --message KIND")
+    with pytest.raises(ValueError, match="--fields takes 'all'"):
+        qd.convert_logs([binary], tmp_path, fields="every")
+    with pytest.raises(ValueError, match="outputs are a list"):
+        qd.convert_logs([binary], tmp_path, to=())
