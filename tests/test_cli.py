@@ -663,3 +663,17 @@ def test_live_port_fields_all_needs_a_kind(
     fake_port(b"")
     out = tmp_path / "x.csv"
     assert main(["convert", "--port", "fake", "-o", str(out), "--fields", "all"]) == 2
+
+
+@pytest.mark.xfail(
+    reason="vn.read names a second binary layout binary_2 and iter_messages binary, until "
+    "binary kinds are named by their content (issue 12, the reader's side)",
+    strict=False,
+)
+def test_one_naming_of_two_binary_layouts(tmp_path: Path) -> None:
+    log = tmp_path / "layouts.bin"
+    log.write_bytes(packets_100hz(3) + vn.format_binary({"common.time_startup": 7}))
+    kinds = set(vn.read(log).messages)
+    assert len(kinds) == 2
+    with open(log, "rb") as f:
+        assert {r.name for r in vn.iter_messages(f) if r.kind != "rejected"} == kinds

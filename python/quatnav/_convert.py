@@ -134,11 +134,11 @@ def choose(log: vn.Log, message: str | None) -> str:
     if message is not None:
         if message in log.messages:
             return message
-        matches = [k for k in kinds if _groups(k) == message]
-        if len(matches) == 1:
-            return matches[0]
-        if matches:
-            raise UsageError(f"{message} is ambiguous: the log has {', '.join(matches)}")
+        found = [k for k in kinds if matches(k, message)]
+        if len(found) == 1:
+            return found[0]
+        if found:
+            raise UsageError(f"{message} is ambiguous: the log has {', '.join(found)}")
         raise UsageError(f"no {message} records (the log has: {', '.join(kinds) or 'none'})")
     with_attitude = [k for k in kinds if has_attitude(log.messages[k]) and len(log.messages[k])]
     if not with_attitude:

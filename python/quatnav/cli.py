@@ -79,8 +79,8 @@ def cmd_info(args: argparse.Namespace) -> None:
     print(f"{args.log}: {log.size} bytes")
     for kind in sorted(log.messages):
         print(f"{kind}: {len(log.messages[kind])} records; {timing(log.time(kind))}")
-        fields = ", ".join(
-            f"{name} [{unit}]" if unit not in ("1", "", "text") else name
+        fields = ", ".join(  # a unit that a column name would carry
+            name if vn.column_name(name, unit) == name else f"{name} [{unit}]"
             for name, unit in log.fields[kind]
         )
         print(f"  fields: {fields or 'none'}")

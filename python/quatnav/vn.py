@@ -183,9 +183,9 @@ class Log:
         >>> log = vn.read(b"".join(packets))
         >>> (kind,) = log.messages
         >>> t = log.time(kind)
-        >>> t.source, t.column, t.values, t.rate, t.span
-        ('time_startup', 'time_startup_ns', array([       0,  5000000, 10000000, 15000000, 20000000]), 200.0, (0, 20000000))
-        """  # noqa: E501
+        >>> t.source, t.column, t.values.dtype, t.rate, t.span
+        ('time_startup', 'time_startup_ns', dtype('int64'), 200.0, (0, 20000000))
+        """
         return record_time(self.messages[kind], self.fields[kind])
 
     def columns(self, kind: str, units: bool = True) -> dict[str, np.ndarray]:
