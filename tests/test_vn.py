@@ -698,6 +698,14 @@ def test_record_time_of_the_gps_week_and_time_of_week_in_ns() -> None:
     assert t.rate == 100.0
 
 
+def test_record_time_of_a_binary_time_of_week_without_the_week() -> None:
+    fields = (("gps_tow", "ns"), ("yaw", "deg"))
+    rows = [(5_000_000_000 + 50_000_000 * k, 0.0) for k in range(4)]
+    t = vn.record_time(records_of(fields, rows), fields)
+    assert (t.source, t.unit, t.column) == ("gps_tow", "ns", "gps_tow_ns")
+    assert t.rate == 20.0 and t.span == (5_000_000_000, 5_150_000_000)
+
+
 def test_record_time_of_an_ascii_time_of_week_in_s() -> None:
     fields = (("gps_tow", "s"), ("week", "1"), ("yaw", "deg"))
     rows = [(345_600.25, 2301, 1.0), (345_600.5, 2301, 2.0), (345_600.75, 2301, 3.0)]

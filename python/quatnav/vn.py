@@ -650,7 +650,7 @@ class RecordTime(NamedTuple):
     """The time of each record of one kind, and where it comes from (`record_time`)."""
 
     #: the field it comes from: ``"time_startup"``, ``"time_gps"``, ``"gps_week+gps_tow"``,
-    #: ``"gps_tow"``, ``"serial_count"``; None when the records carry no time (they keep
+    #: ``"gps_tow"`` (ns or s), ``"serial_count"``; None when the records carry no time (they keep
     #: their position, ``line`` and ``offset``)
     source: str | None
     #: the unit of `values`: ``"ns"``, ``"s"``, or ``""`` for ``serial_count``, which
@@ -702,7 +702,8 @@ def record_time(records: np.ndarray, fields: tuple[tuple[str, str], ...]) -> Rec
     1. ``time_startup`` (ns since the sensor started, binary), then ``time_gps`` (ns since
        the GPS epoch, binary), then the Time group's ``gps_week`` and ``gps_tow`` (ns):
        integers, exact (``gps_week * 604800 s + gps_tow``, in ``time_gps_ns``);
-    2. ``gps_tow`` in s, the GPS time of week that ASCII messages such as ``$VNINS`` print;
+    2. ``gps_tow`` alone: the GPS time of week, in ns (binary, without ``gps_week``) or in
+       s (ASCII messages such as ``$VNINS``);
     3. ``serial_count``, the ``,T`` trailer of ASCII messages: register 30 (SerialCount)
        sets whether it counts SyncIn or SyncOut events or times them, so its unit is
        ``""`` and its rate is per unit of it (NaN where a record did not print it);
@@ -735,8 +736,9 @@ def record_time(records: np.ndarray, fields: tuple[tuple[str, str], ...]) -> Rec
     if units.get("gps_tow") == "ns" and "gps_week" in units:
         ns = records["gps_week"].astype(np.int64) * _WEEK_NS + records["gps_tow"]
         return RecordTime("gps_week+gps_tow", "ns", ns, "time_gps_ns")
-    if units.get("gps_tow") == "s":
-        return RecordTime("gps_tow", "s", records["gps_tow"], "gps_tow_s")
+    if units.get("gps_tow") in ("ns", "s"):
+        unit = units["gps_tow"]
+        return RecordTime("gps_tow", unit, records["gps_tow"], column_name("gps_tow", unit))
     if "serial_count" in units:
         unit = units["serial_count"]
         return RecordTime("serial_count", unit, records["serial_count"], "serial_count")
