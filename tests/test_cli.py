@@ -677,3 +677,41 @@ def test_one_naming_of_two_binary_layouts(tmp_path: Path) -> None:
     assert len(kinds) == 2
     with open(log, "rb") as f:
         assert {r.name for r in vn.iter_messages(f) if r.kind != "rejected"} == kinds
+
+
+@pytest.mark.parametrize(
+    ("time", "phrase"),
+    [
+        (
+            vn.RecordTime(
+                "gps_tow", "s", np.array([345_600.25, 345_600.5, 345_600.75]), "gps_tow_s"
+            ),
+            "sample rate 4 Hz from gps_tow; span 345600.25 .. 345600.75 s (0.5 s)",
+        ),
+        (
+            vn.RecordTime("time_gps", "ns", np.array([2**60, 2**60 + 5_000_000]), "time_gps_ns"),
+            "sample rate 200 Hz from time_gps; span 1152921504.606846976 .. "
+            "1152921504.611846976 s (0.005 s)",
+        ),
+        (
+            vn.RecordTime("serial_count", "", np.array([np.nan, 1000.0, 1020.0]), "serial_count"),
+            "0.05 per unit of serial_count (register 30 sets its unit); span 1000.0 .. 1020.0",
+        ),
+        (
+            vn.RecordTime("time_startup", "ns", np.array([7]), "time_startup_ns"),
+            "no sample rate (one timed record) from time_startup; span 0.000000007 .. "
+            "0.000000007 s (0 s)",
+        ),
+        (
+            vn.RecordTime("time_startup", "ns", np.array([7, 7]), "time_startup_ns"),
+            "no sample rate (times do not increase) from time_startup; span 0.000000007 .. "
+            "0.000000007 s (0 s)",
+        ),
+        (vn.RecordTime(None, "", None, None), "no time (records keep their line and offset)"),
+    ],
+)
+def test_info_timing_phrase(time: vn.RecordTime, phrase: str) -> None:
+    """Exact spans: ns as decimals of a second, seconds as their shortest repr."""
+    from quatnav.cli import timing
+
+    assert timing(time) == phrase

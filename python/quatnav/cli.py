@@ -108,11 +108,12 @@ def timing(time: vn.RecordTime) -> str:
         return (
             f"{per} of {time.source} (register 30 sets its unit); span {span[0]!r} .. {span[1]!r}"
         )
-    hz = (
-        f"sample rate {rate:.6g} Hz"
-        if rate is not None
-        else "no sample rate (times do not increase)"
-    )
+    if rate is not None:
+        hz = f"sample rate {rate:.6g} Hz"
+    elif time.interval is None:
+        hz = "no sample rate (one timed record)"
+    else:
+        hz = "no sample rate (times do not increase)"
     first, last, length = (_decimal(v, time.unit) for v in (span[0], span[1], span[1] - span[0]))
     return f"{hz} from {time.source}; span {first} .. {last} s ({length} s)"
 
