@@ -660,6 +660,7 @@ def test_log_time_beyond_2_53_ns_stays_exact() -> None:
     assert t.source == "time_gps" and t.column == "time_gps_ns"
     assert [int(v) for v in t.values] == [start, start + 2_500_000, start + 5_000_000]
     assert t.rate == 400.0 and t.span == (start, start + 5_000_000)
+    np.testing.assert_array_equal(t.elapsed, [0.0, 0.0025, 0.005])
 
 
 def test_log_time_prefers_time_startup_to_time_gps() -> None:

@@ -269,12 +269,9 @@ def cmd_plot(args: argparse.Namespace) -> None:
     cols = table(records, ["ypr"], degrees=True)
     names = records.dtype.names or ()
     time = log.time(message)
-    seconds = time.seconds
-    if seconds is not None and np.isfinite(seconds).all():
-        t = seconds - seconds[0]
-    else:  # no time in seconds: the sample rate gives it
-        seconds = None
-        t = np.arange(len(records)) / args.rate
+    elapsed = time.elapsed
+    timed = elapsed is not None and bool(np.isfinite(elapsed).all())
+    t = elapsed if timed else np.arange(len(records)) / args.rate
     has_rate = all(f in names for f in RATE)
     fig, axes = plt.subplots(
         2 if has_rate else 1, 1, sharex=True, figsize=(10, 7 if has_rate else 4), squeeze=False
@@ -294,7 +291,7 @@ def cmd_plot(args: argparse.Namespace) -> None:
         ax.legend(loc="upper right")
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel(
-        f"time [s] from {time.source}" if seconds is not None else f"time [s] at {args.rate:g} Hz"
+        f"time [s] from {time.source}" if timed else f"time [s] at {args.rate:g} Hz"
     )
     fig.tight_layout()
     try:

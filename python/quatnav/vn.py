@@ -669,6 +669,15 @@ class RecordTime(NamedTuple):
         return self.values * 1e-9 if self.unit == "ns" else self.values.astype(np.float64)
 
     @property
+    def elapsed(self) -> np.ndarray | None:
+        """Seconds since the first record, from exact differences (a GPS time in s since
+        1980 would keep only about 0.2 µs); None as for `seconds`."""
+        if self.values is None or self.unit not in ("ns", "s") or not len(self.values):
+            return None
+        since = self.values - self.values[0]
+        return since * 1e-9 if self.unit == "ns" else since.astype(np.float64)
+
+    @property
     def interval(self) -> float | None:
         """The median interval between consecutive timed records, in `unit`."""
         if self.values is None:
