@@ -6,7 +6,9 @@ which the report lists with its byte offset, line and reason. Values keep the
 sensor's units, listed per message in `FIELDS`.
 
 `read` takes a whole log; `iter_messages` parses a live stream (a serial port)
-as it arrives, with the same parser.
+as it arrives, with the same parser. `Log.time` (`record_time`) gives each record's
+time and the field it comes from; `Log.to_pandas` names columns with their units
+(`column_name`).
 """
 
 from __future__ import annotations
