@@ -103,6 +103,20 @@ static void test_replies(void)
           "a write reply with a wrong checksum (59 is right)");
 }
 
+/* Reference CRC-16/XMODEM, a bit at a time from the definition: the
+ * message's bits (most significant first) divided by x^16 + x^12 + x^5 + 1. */
+static unsigned reference_crc16(unsigned crc, const unsigned char *data, size_t n)
+{
+    size_t i;
+    int bit;
+    for (i = 0; i < n; i++) {
+        crc ^= (unsigned)data[i] << 8;
+        for (bit = 0; bit < 8; bit++)
+            crc = (crc & 0x8000u ? crc << 1 ^ 0x1021u : crc << 1) & 0xFFFFu;
+    }
+    return crc;
+}
+
 static void test_checksums(void)
 {
     const unsigned char check[] = "123456789";
@@ -117,16 +131,37 @@ static void test_checksums(void)
     packet[10] = (unsigned char)(crc & 0xFF);
     CHECK(qn_vn_crc16(packet, 11) == 0, "crc16 residue of a packet with its crc is 0");
     {
-        /* every entry of the core's table: the CRC of one byte, bit by bit */
-        unsigned c, bit, bad = 0;
-        for (c = 0; c < 256; c++) {
-            unsigned char byte = (unsigned char)c;
-            crc = c << 8;
-            for (bit = 0; bit < 8; bit++)
-                crc = (crc & 0x8000u ? crc << 1 ^ 0x1021u : crc << 1) & 0xFFFFu;
-            bad += qn_vn_crc16(&byte, 1) != crc;
+        /* every entry of the core's tables: byte c at position j of 8 bytes,
+         * zeros elsewhere, is the entry for c followed by 7 - j zero bytes */
+        unsigned c, j, bad = 0;
+        for (j = 0; j < 8; j++)
+            for (c = 0; c < 256; c++) {
+                unsigned char block[8] = {0};
+                block[j] = (unsigned char)c;
+                bad += qn_vn_crc16(block, 8) != reference_crc16(0, block, 8) ||
+                       qn_vn_crc16(block + j, 1) != reference_crc16(0, block + j, 1);
+            }
+        CHECK(bad == 0, "crc16 of each byte at each position of a block equals the bitwise division");
+    }
+    {
+        /* random bytes: every length 0..300 from every alignment, from a
+         * nonzero start too, and split anywhere */
+        static unsigned char data[8 + 300];
+        unsigned long seed = 12345;
+        size_t i, n, at, bad = 0;
+        for (i = 0; i < sizeof data; i++) {
+            seed = seed * 1103515245ul + 12345ul;
+            data[i] = (unsigned char)(seed >> 16);
         }
-        CHECK(bad == 0, "crc16 of each single byte equals the bitwise polynomial division");
+        for (at = 0; at < 8; at++)
+            for (n = 0; n <= 300; n++) {
+                const unsigned char *d = data + at;
+                const unsigned whole = reference_crc16(0, d, n);
+                bad += qn_vn_crc16(d, n) != whole;
+                bad += qn_vn_crc16_update(0xBEEF, d, n) != reference_crc16(0xBEEF, d, n);
+                bad += qn_vn_crc16_update(qn_vn_crc16(d, n / 3), d + n / 3, n - n / 3) != whole;
+            }
+        CHECK(bad == 0, "crc16 equals the bitwise division on every length and alignment");
     }
     /* the manual's example command "$VNRRG,01*72" (read the model number register) */
     CHECK(qn_vn_checksum8((const unsigned char *)"VNRRG,01", 8) == 0x72, "xor checksum");
