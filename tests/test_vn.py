@@ -7,6 +7,7 @@ reported), and their yaw/pitch/roll must survive a trip through quaternions.
 
 from __future__ import annotations
 
+import functools
 import io
 from collections import Counter
 from pathlib import Path
@@ -619,4 +620,82 @@ def test_mixed_stream_is_independent_of_threads_and_chunks(
     one = vn.read(data, threads=1)
     assert len(one.messages["ERR"]) == 20_000 and len(one.messages["WRG6"]) == 20_000
     monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
+    _same(vn.read(data, threads=threads), one)
+
+
+@functools.cache
+def _messy_binary_log(seconds: int) -> tuple[bytes, list[bytes], list[bool]]:
+    """The simulator's binary packets as a logger saves them: one in four damaged
+    by a flipped, inserted or deleted byte, a packet holding another packet
+    (`_nested_packets`, where a threaded cut may fall) after every 3rd, the
+    logger's own text line after every 37th, a $VNYMR sentence after every 7th
+    (one in five of those damaged too). Returns the log, its pieces and which
+    pieces are intact records."""
+    rng = np.random.default_rng(12)
+    binary = simulate.binary_recording(seconds, 100)
+    size = len(binary) // (seconds * 100)
+    sentences = simulate.recording(seconds, 100, "YMR").encode().splitlines(keepends=True)
+    nested = _nested_packets(1)
+    pieces, intact = [], []
+
+    def add(record: bytes, start: int, end: int, p_damage: float) -> None:
+        damaged = bytearray(record)
+        hit = rng.random() < p_damage
+        if hit:
+            at, how = int(rng.integers(start, end)), rng.integers(3)
+            if how == 0:
+                damaged[at] ^= int(rng.integers(1, 256))
+            elif how == 1:
+                damaged.insert(at, int(rng.integers(256)))
+            else:
+                del damaged[at]
+        pieces.append(bytes(damaged))
+        intact.append(not hit)
+
+    for k in range(seconds * 100):
+        add(binary[k * size : (k + 1) * size], 1, size, 0.25)  # all after the sync byte
+        if k % 3 == 2:
+            add(nested, 1, len(nested), 0.0)
+        if k % 37 == 36:
+            pieces.append(f"[logger {k / 100:9.2f} s] rx {size} bytes\r\n".encode())
+            intact.append(False)
+        if k % 7 == 6:
+            line = sentences[k]
+            add(line, 1, line.index(b"*"), 0.2)  # the checksummed text
+    return b"".join(pieces), pieces, intact
+
+
+def test_messy_binary_log_keeps_every_untouched_record() -> None:
+    data, pieces, intact = _messy_binary_log(20)
+    log = vn.read(data)
+    offsets = np.cumsum([0] + [len(p) for p in pieces])[:-1]
+    ascii_piece = np.array([p.startswith(b"$VN") for p in pieces])
+    keep = np.array(intact)
+    binary = np.concatenate(
+        [log.messages[kind]["offset"] for kind in log.messages if kind != "YMR"]
+    )
+    assert sorted(binary) == offsets[keep & ~ascii_piece].tolist()
+    assert log.messages["YMR"]["offset"].tolist() == offsets[keep & ascii_piece].tolist()
+    assert int(log.rejected["length"].sum()) + sum(
+        len(pieces[i]) for i in np.flatnonzero(keep)
+    ) == len(data)
+    assert {"garbage", "bad checksum"} <= set(log.rejected["reason"].tolist())
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 4096, 1_000_003, None])
+@pytest.mark.parametrize("threads", [1, 2, 3, 8])
+def test_messy_binary_log_is_independent_of_threads_and_chunks(
+    threads: int, chunk: int | None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Binary packets, damaged ones, nested ones, logger text and ASCII, 5 MB (a 60 kB
+    prefix in chunks of 1 and 7 bytes): the threads (cut at packet candidates,
+    6 pieces) and the chunks give byte for byte one thread's result on the
+    whole, rejected runs included."""
+    data = _messy_binary_log(400)[0]
+    if chunk is not None and chunk < 100:
+        data = data[:60_000]
+    one = vn.read(data, threads=1)
+    assert len(one.rejected) > 0 and len(one.messages) == 3
+    if chunk is not None:
+        monkeypatch.setattr(vn, "_CHUNK", chunk)
     _same(vn.read(data, threads=threads), one)
