@@ -162,6 +162,8 @@ typedef struct {
     unsigned long line;
     unsigned flags;
     int at_end; /* qn_vn_finish was called: what is held will not grow */
+    unsigned char header[16]; /* of the last binary packet walked, header_len bytes (0: none) */
+    size_t header_len, packet_len; /* and the length that header implies */
 } qn_vn_stream;
 
 void qn_vn_stream_init(qn_vn_stream *s, unsigned flags);

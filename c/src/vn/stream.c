@@ -19,6 +19,7 @@ void qn_vn_stream_init(qn_vn_stream *s, unsigned flags)
     s->line = 1;
     s->flags = flags;
     s->at_end = 0;
+    s->header_len = 0;
 }
 
 size_t qn_vn_push(qn_vn_stream *s, const unsigned char *data, size_t n)
@@ -145,11 +146,30 @@ static int reject_to_next_start(qn_vn_stream *s, qn_vn_event *ev, int reason)
     return emit(s, ev, QN_VN_EVENT_REJECTED, reason, g - s->start, 0);
 }
 
+/* The length that the header at p implies (as qn_vn_walk_header returns it),
+ * remembered for the header last walked: packets of one layout in a row are
+ * the common case, and comparing a header is cheaper than walking it. */
+static long packet_length(qn_vn_stream *s, const unsigned char *p, size_t held)
+{
+    size_t unused, h;
+    long length;
+    if (s->header_len > 0 && held >= s->header_len && memcmp(p, s->header, s->header_len) == 0)
+        return (long)s->packet_len;
+    length = qn_vn_walk_header(p, held, -1, -1, &unused);
+    h = length > 0 ? qn_vn_binary_header_length(p) : 0;
+    if (h > 0 && h <= sizeof s->header) {
+        memcpy(s->header, p, h);
+        s->header_len = h;
+        s->packet_len = (size_t)length;
+    }
+    return length;
+}
+
 static int next_binary(qn_vn_stream *s, qn_vn_event *ev)
 {
     const size_t a = s->start;
-    size_t n, unused;
-    long length = qn_vn_walk_header(s->buf + a, s->end - a, -1, -1, &unused);
+    size_t n;
+    long length = packet_length(s, s->buf + a, s->end - a);
     if (length == 0 && more_may_come(s))
         return 0;
     if (length <= 0) {
