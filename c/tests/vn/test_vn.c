@@ -786,6 +786,61 @@ static void test_binary(void)
           "binary, ASCII, garbage, bad CRC, binary, truncated");
 }
 
+/* The stream remembers the length of the last binary header it walked: the
+ * events must be those of a walk each time, for packets of the same header,
+ * of a header that differs in a field word, damaged or cut ones, pushed whole
+ * and a byte at a time. */
+static void test_remembered_header(void)
+{
+    static const unsigned char b1[] = {0xFA, 0x01, 0x08, 0x00, 0x93, 0x50, 0x2E, 0x42, 0x83,
+                                       0x3E, 0xF1, 0x3F, 0x48, 0xB5, 0x04, 0xBB, 0x92, 0x88};
+    static const unsigned char b2[] = {0xFA, 0x01, 0x09, 0x00, 0x70, 0x05, 0x00, 0x03, 0x0A,
+                                       0x00, 0x00, 0x00, 0x48, 0x0E, 0x2C, 0x42, 0x08, 0x4C,
+                                       0x37, 0xC1, 0x10, 0x38, 0x8B, 0xC2, 0xD4, 0xCB};
+    /* B1, B2 (same group byte, another field word), B1, B1 with a bad CRC, B1
+     * cut after 10 bytes by B2, B1, B1, B1 cut by the end of the stream */
+    static const struct {
+        const unsigned char *bytes;
+        size_t n;
+        int kind;
+    } parts[] = {
+        {b1, sizeof b1, QN_VN_EVENT_BINARY}, {b2, sizeof b2, QN_VN_EVENT_BINARY},
+        {b1, sizeof b1, QN_VN_EVENT_BINARY}, {NULL, sizeof b1, 100 + QN_VN_BAD_CHECKSUM},
+        {b1, 10, 100 + QN_VN_BAD_CHECKSUM},  {b2, sizeof b2, QN_VN_EVENT_BINARY},
+        {b1, sizeof b1, QN_VN_EVENT_BINARY}, {b1, sizeof b1, QN_VN_EVENT_BINARY},
+        {b1, 10, 100 + QN_VN_TRUNCATED},
+    };
+    const size_t np = sizeof parts / sizeof parts[0];
+    unsigned char stream[256];
+    size_t n = 0, k, chunk;
+    static qn_vn_stream st;
+    qn_vn_event ev;
+    for (k = 0; k < np; k++) {
+        memcpy(stream + n, parts[k].bytes ? parts[k].bytes : b1, parts[k].n);
+        if (parts[k].bytes == NULL)
+            stream[n + parts[k].n - 1] ^= 0x01;
+        n += parts[k].n;
+    }
+    for (chunk = 1; chunk <= n; chunk += n - 1) {
+        size_t pos = 0, got = 0, bad = 0;
+        qn_vn_stream_init(&st, 0);
+        for (;;) {
+            if (pos < n)
+                pos += qn_vn_push(&st, stream + pos, pos + chunk <= n ? chunk : n - pos);
+            else
+                qn_vn_finish(&st);
+            while (qn_vn_next(&st, &ev)) {
+                const int kind = ev.kind == QN_VN_EVENT_REJECTED ? 100 + ev.reason : (int)ev.kind;
+                bad += got >= np || kind != parts[got].kind || ev.length != parts[got].n;
+                got++;
+            }
+            if (st.at_end)
+                break;
+        }
+        CHECK(got == np && bad == 0, "remembered binary header: the events of a walk each time");
+    }
+}
+
 int main(int argc, char **argv)
 {
     test_checksums();
@@ -795,6 +850,7 @@ int main(int argc, char **argv)
     test_binary();
     test_corruption();
     test_framing();
+    test_remembered_header();
     if (argc > 1) {
         test_capture(argv[1], "log.txt", 0);
         test_capture(argv[1], "0513test.txt", 1);
