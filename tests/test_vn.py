@@ -213,14 +213,27 @@ def test_foreign_and_bad_checksum_are_told_apart() -> None:
     assert len(log.messages["YPR"]) == 1
 
 
+def sample_values(kind: str) -> list[float | int]:
+    """Values of every field of an ASCII message that its printed widths keep exactly:
+    one decimal (the INS uncertainties print one), integers where the sensor prints them,
+    a GPS time of week with microseconds."""
+    integers = {"gps_week": 2190, "ins_status": 0x0206, "fix": 3, "num_sats": 11}
+    out: list[float | int] = []
+    for k, (name, _) in enumerate(vn.FIELDS[kind]):
+        if name in integers:
+            out.append(integers[name])
+        elif name == "gps_tow":
+            out.append(345600.125)
+        else:
+            out.append(round(-0.9 + 0.1 * k, 1))
+    return out
+
+
 @pytest.mark.parametrize("message", [*vn.FIELDS, "RRG8", "RRG9", "RRG15", "RRG27"])
 @pytest.mark.parametrize("checksum", ["xor", "crc", None])
 def test_format_ascii_round_trip(message: str, checksum: str | None) -> None:
     kind = {"RRG8": "YPR", "RRG9": "QTN", "RRG15": "QMR", "RRG27": "YMR"}.get(message, message)
-    n = len(vn.FIELDS[kind])
-    values = np.round(np.linspace(-0.9, 0.9, n), 3)
-    if kind == "INS":
-        values[:3] = [345600.125, 2190, 0x0206]
+    values = sample_values(kind)
     text = vn.format_ascii(message, values, checksum=checksum).encode()
     log = vn.read(text, allow_no_checksum=checksum is None)
     assert len(log.rejected) == 0
@@ -453,8 +466,8 @@ def _with_xor(body: str) -> str:
 
 def test_ascii_messages_match_the_core_table() -> None:
     table = _ext.ASCII_MESSAGES
-    assert set(vn.FIELDS) == {header for header, _, _ in table}
-    for header, count, register in table:
+    assert set(vn.FIELDS) == {row[0] for row in table}
+    for header, count, register, _, _ in table:
         assert len(vn.FIELDS[header]) == count
         (event,) = _events(vn.format_ascii(header, [1.0] * count).encode())
         assert event[:3] == ("ascii", header, 0) and len(event[3]) == count
@@ -462,18 +475,18 @@ def test_ascii_messages_match_the_core_table() -> None:
             name = f"RRG{register}"
             (event,) = _events(vn.format_ascii(name, [1.0] * count).encode())
             assert event[:3] == ("ascii", header, register)
-    assert vn._REGISTERS == {reg: header for header, _, reg in table if reg}
+    assert vn._REGISTERS == {row[2]: row[0] for row in table if row[2]}
 
 
 def test_ascii_rows_are_the_values_then_the_tail() -> None:
-    for header, count, register in _ext.ASCII_MESSAGES:
+    for header, count, register, _, _ in _ext.ASCII_MESSAGES:
         names = [header] + ([f"RRG{register}"] if register else [])
-        text = "".join(vn.format_ascii(name, [2.0] * count) for name in names)
+        text = "".join(vn.format_ascii(name, [2] * count) for name in names)
         log = vn.read(("junk\r\n" + text).encode())
         for name in names:
             rows = log.messages[name]
             assert rows.dtype.names == (*(f for f, _ in vn.FIELDS[header]), *_ext.ROW_TAIL)
-            assert rows.dtype.itemsize == 8 * (count + len(_ext.ROW_TAIL))
+            assert [rows[0][f] for f, _ in vn.FIELDS[header]] == [2] * count
         first = log.messages[names[0]][0]
         assert (first["offset"], first["line"]) == (6, 2)
 

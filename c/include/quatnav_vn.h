@@ -29,20 +29,35 @@ unsigned qn_vn_checksum8(const unsigned char *data, size_t n);
 unsigned qn_vn_crc16(const unsigned char *data, size_t n);
 unsigned qn_vn_crc16_update(unsigned crc, const unsigned char *data, size_t n);
 
-/* The ASCII messages: those that carry attitude, and the sensor's replies
- * that are not in the table of messages (errors, register responses). */
+/* The ASCII messages: every asynchronous output type of the VN-100, VN-200
+ * and VN-300 (register 6), and the sensor's replies that are not in the
+ * table of messages (errors, register responses). The fields of each, in
+ * order, are in docs/VECTORNAV_PROTOCOL.md section 2. */
 typedef enum {
     QN_VN_YPR = 1, /* yaw, pitch, roll [deg] */
     QN_VN_QTN,     /* quaternion x, y, z, w */
     QN_VN_QMR,     /* quaternion, magnetic [Gauss], acceleration [m/s^2], angular rate [rad/s] */
     QN_VN_YMR,     /* yaw, pitch, roll [deg], magnetic, acceleration, angular rate */
     QN_VN_MAR,     /* magnetic, acceleration, angular rate */
-    QN_VN_YBA,     /* yaw, pitch, roll, body acceleration [m/s^2], angular rate */
-    QN_VN_YIA,     /* yaw, pitch, roll, inertial acceleration [m/s^2], angular rate */
-    QN_VN_INS,     /* INS solution (VN-200/300): see qn_vn_ascii_fields */
+    QN_VN_YBA,     /* yaw, pitch, roll, linear body acceleration [m/s^2], angular rate */
+    QN_VN_YIA,     /* yaw, pitch, roll, linear NED acceleration [m/s^2], angular rate */
+    QN_VN_INS,     /* INS solution, LLA (VN-200/300): GPS time, week, status (hex), ... */
     QN_VN_ERR,     /* $VNERR: one value, the error code (see qn_vn_error_meaning) */
     QN_VN_RRG,     /* $VNRRG of a register without a message of its own: its fields */
-    QN_VN_WRG      /* $VNWRG, the reply to a register write: the fields written */
+    QN_VN_WRG,     /* $VNWRG, the reply to a register write: the fields written */
+    QN_VN_MAG,     /* magnetic [Gauss] */
+    QN_VN_ACC,     /* acceleration [m/s^2] */
+    QN_VN_GYR,     /* angular rate [rad/s] */
+    QN_VN_IMU,     /* uncompensated magnetic, acceleration, angular rate, temperature, pressure */
+    QN_VN_DTV,     /* delta time [s], delta theta [deg], delta velocity [m/s] */
+    QN_VN_GPS,     /* GNSS (receiver A) solution, LLA: time, week, fix, satellites, ... */
+    QN_VN_GPE,     /* GNSS (receiver A) solution, ECEF */
+    QN_VN_INE,     /* INS solution, ECEF */
+    QN_VN_ISL,     /* INS state, LLA: attitude, position, velocity, acceleration, rate */
+    QN_VN_ISE,     /* INS state, ECEF */
+    QN_VN_G2S,     /* GNSS receiver B solution, LLA (VN-300) */
+    QN_VN_G2E,     /* GNSS receiver B solution, ECEF (VN-300) */
+    QN_VN_HVE      /* heave, heave rate, delayed heave (VN-300 firmware with heave) */
 } qn_vn_ascii_type;
 
 /* Why a message was not accepted. */
@@ -57,19 +72,31 @@ typedef enum {
 
 #define QN_VN_MAX_FIELDS 16
 
-/* A parsed ASCII message. Register reads ($VNRRG) of registers 8, 9, 15 and 27
- * are reported as the async message with the same content (YPR, QTN, QMR, YMR)
- * with register set; async messages have register 0. Any other register read
- * is QN_VN_RRG, and every write reply ($VNWRG) QN_VN_WRG, with the register's
- * id and its n comma-separated fields (0 to QN_VN_MAX_FIELDS) read as decimal
- * numbers: a field that is not one (a model name "VN-100T", a version
- * "2.1.0.0") is NaN, and a field printed in hex reads as its decimal digits
- * (no table says which fields of which register are hex). */
+/* the trailers of register 30 an async message carried (qn_vn_ascii.trailers) */
+#define QN_VN_TRAILER_STATUS 1u /* ",S" + 4 hex digits: serial_status */
+#define QN_VN_TRAILER_COUNT 2u  /* ",T" + decimal digits: serial_count (a count or a time) */
+
+/* A parsed ASCII message. Register reads ($VNRRG) of a register whose content
+ * is an async message (8 YPR, 9 QTN, 15 QMR, 27 YMR, 63 INS, ...: the reg
+ * column of qn_vn_ascii_messages) are reported as that message with register
+ * set; async messages have register 0. Any other register read is QN_VN_RRG,
+ * and every write reply ($VNWRG) QN_VN_WRG, with the register's id and its n
+ * comma-separated fields (0 to QN_VN_MAX_FIELDS) read as decimal numbers: a
+ * field that is not one (a model name "VN-100T", a version "2.1.0.0") is NaN,
+ * and a field printed in hex reads as its decimal digits (no table says which
+ * fields of which register are hex). A message's fields that the sensor
+ * prints as integers (week, fix, satellites) must be unsigned decimal
+ * integers, and those printed in hex (the INS status) hex digits; both come
+ * out exactly as doubles. The trailers of register 30 after a message's
+ * fields are in status and count, with trailers saying which were present. */
 typedef struct {
     qn_vn_ascii_type type;
     int reg;
     int n;                          /* number of values */
     double v[QN_VN_MAX_FIELDS];     /* in the order and units of the sensor */
+    unsigned trailers;              /* QN_VN_TRAILER_STATUS | QN_VN_TRAILER_COUNT */
+    unsigned status;                /* the ",S" word, when present */
+    double count;                   /* the ",T" value, when present (exact below 2^53) */
 } qn_vn_ascii;
 
 /* flags of qn_vn_parse_ascii */
@@ -83,18 +110,22 @@ typedef struct {
  * on commas, so field widths may vary. */
 qn_vn_status qn_vn_parse_ascii(const char *text, size_t n, unsigned flags, qn_vn_ascii *msg);
 
-/* The number of values of a message type (QN_VN_INS: 15; QN_VN_ERR: 1;
+/* The number of values of a message type (QN_VN_YMR: 12; QN_VN_ERR: 1;
  * QN_VN_RRG, QN_VN_WRG: 0, as it varies by register), and its header after
  * "$VN" ("YMR", "ERR", "RRG"); 0 and NULL for other values. */
 int qn_vn_ascii_fields(qn_vn_ascii_type type);
 const char *qn_vn_ascii_header(qn_vn_ascii_type type);
 
-/* The table of ASCII messages the parser knows, *n of them. */
+/* The table of ASCII messages the parser knows, *n of them, sorted by header.
+ * Bit k of integers is set when field k is printed as an integer, and of hex
+ * when in hex (a subset of integers). */
 typedef struct {
     const char *header;    /* after "$VN": "YMR" */
     qn_vn_ascii_type type;
     int fields;            /* number of values */
     int reg;               /* the register whose read ($VNRRG) has the same content, or 0 */
+    unsigned integers;     /* fields printed as integers, one bit per field */
+    unsigned hex;          /* of those, the ones printed in hex */
 } qn_vn_message_info;
 
 const qn_vn_message_info *qn_vn_ascii_messages(size_t *n);

@@ -26,6 +26,7 @@ __all__ = [
     "BINARY_FIELDS",
     "ERROR_CODES",
     "FIELDS",
+    "TRAILERS",
     "Log",
     "Record",
     "format_ascii",
@@ -39,37 +40,79 @@ _QUAT = (("qx", "1"), ("qy", "1"), ("qz", "1"), ("qw", "1"))
 _MAG = (("mag_x", "Gauss"), ("mag_y", "Gauss"), ("mag_z", "Gauss"))
 _ACCEL = (("accel_x", "m/s^2"), ("accel_y", "m/s^2"), ("accel_z", "m/s^2"))
 _GYRO = (("rate_x", "rad/s"), ("rate_y", "rad/s"), ("rate_z", "rad/s"))
+_LLA = (("latitude", "deg"), ("longitude", "deg"), ("altitude", "m"))
+_VEL_NED = (("vel_n", "m/s"), ("vel_e", "m/s"), ("vel_d", "m/s"))
+_POS_ECEF = (("pos_ecef_x", "m"), ("pos_ecef_y", "m"), ("pos_ecef_z", "m"))
+_VEL_ECEF = (("vel_ecef_x", "m/s"), ("vel_ecef_y", "m/s"), ("vel_ecef_z", "m/s"))
+# a GNSS solution: time of week, week, fix type, satellites in the solution ...
+_GNSS_HEAD = (("gps_tow", "s"), ("gps_week", "1"), ("fix", "1"), ("num_sats", "1"))
+# ... and the receiver's speed and time accuracy estimates
+_GNSS_TAIL = (("vel_uncertainty", "m/s"), ("time_uncertainty", "s"))
+_GNSS_LLA = (
+    *_GNSS_HEAD,
+    *_LLA,
+    *_VEL_NED,
+    *((f"pos_uncertainty_{a}", "m") for a in "ned"),
+    *_GNSS_TAIL,
+)
+_GNSS_ECEF = (
+    *_GNSS_HEAD,
+    *_POS_ECEF,
+    *_VEL_ECEF,
+    *((f"pos_uncertainty_ecef_{a}", "m") for a in "xyz"),
+    *_GNSS_TAIL,
+)
+_INS_HEAD = (("gps_tow", "s"), ("gps_week", "1"), ("ins_status", "1"))
+_INS_TAIL = (("att_uncertainty", "deg"), ("pos_uncertainty", "m"), ("vel_uncertainty", "m/s"))
 
 #: The fields of each ASCII message, in order, as ``(name, unit)``: the sensor's
 #: own units (angles in degrees, the body angular rate in rad/s, the quaternion
-#: scalar last). ``YBA``'s acceleration is in body axes, ``YIA``'s inertial.
+#: scalar last, GPS time of week in s), ``""`` where no source states one. ``YBA``'s
+#: linear (gravity removed) acceleration is in body axes, ``YIA``'s in NED; ``IMU``
+#: holds the uncompensated measurements; ``G2S``/``G2E`` are the VN-300's second GNSS
+#: receiver, with the columns of ``GPS``/``GPE``. Field order and units from
+#: docs/VECTORNAV_PROTOCOL.md section 2.
 FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     "YPR": _YPR,
     "QTN": _QUAT,
     "QMR": _QUAT + _MAG + _ACCEL + _GYRO,
     "YMR": _YPR + _MAG + _ACCEL + _GYRO,
     "MAR": _MAG + _ACCEL + _GYRO,
-    "YBA": _YPR + _ACCEL + _GYRO,
-    "YIA": _YPR + _ACCEL + _GYRO,
-    "INS": (
-        ("time_gps", "s"),
-        ("week", "1"),
-        ("status", "1"),
-        *_YPR,
-        ("latitude", "deg"),
-        ("longitude", "deg"),
-        ("altitude", "m"),
-        ("vel_n", "m/s"),
-        ("vel_e", "m/s"),
-        ("vel_d", "m/s"),
-        ("att_uncertainty", "deg"),
-        ("pos_uncertainty", "m"),
-        ("vel_uncertainty", "m/s"),
+    "YBA": _YPR + tuple((f"lin_accel_{a}", "m/s^2") for a in "xyz") + _GYRO,
+    "YIA": _YPR + tuple((f"lin_accel_{a}", "m/s^2") for a in "ned") + _GYRO,
+    "MAG": _MAG,
+    "ACC": _ACCEL,
+    "GYR": _GYRO,
+    "IMU": (
+        *((f"uncomp_mag_{a}", "Gauss") for a in "xyz"),
+        *((f"uncomp_accel_{a}", "m/s^2") for a in "xyz"),
+        *((f"uncomp_rate_{a}", "rad/s") for a in "xyz"),
+        ("temperature", "degC"),
+        ("pressure", "kPa"),
     ),
+    "DTV": (
+        ("delta_time", "s"),
+        *((f"dtheta_{a}", "deg") for a in "xyz"),
+        *((f"dvel_{a}", "m/s") for a in "xyz"),
+    ),
+    "GPS": _GNSS_LLA,
+    "GPE": _GNSS_ECEF,
+    "G2S": _GNSS_LLA,
+    "G2E": _GNSS_ECEF,
+    "INS": _INS_HEAD + _YPR + _LLA + _VEL_NED + _INS_TAIL,
+    "INE": _INS_HEAD + _YPR + _POS_ECEF + _VEL_ECEF + _INS_TAIL,
+    "ISL": _YPR + _LLA + _VEL_NED + _ACCEL + _GYRO,
+    "ISE": _YPR + _POS_ECEF + _VEL_ECEF + _ACCEL + _GYRO,
+    "HVE": (("heave", ""), ("heave_rate", ""), ("delayed_heave", "")),
 }
-# register reads ($VNRRG,<id>) that carry the same content as an async message, from the
-# C core's table of messages (header, number of values, register)
-_REGISTERS = {register: header for header, _, register in _ext.ASCII_MESSAGES if register}
+# The C core's table of messages, (header, number of values, register, bits of the
+# fields printed as integers, bits of those in hex): register reads ($VNRRG,<id>) that
+# carry the same content as an async message, and the columns that are integers.
+_REGISTERS = {register: header for header, _, register, _, _ in _ext.ASCII_MESSAGES if register}
+_INTEGER_BITS = {header: (ints, hexes) for header, _, _, ints, hexes in _ext.ASCII_MESSAGES}
+#: The trailers of register 30 an async message may carry, each ``(column, unit)``:
+#: the ``,S`` status word and the ``,T`` count or time (register 30 says which).
+TRAILERS: tuple[tuple[str, str], ...] = tuple(zip(_ext.ASCII_TRAILERS, ("1", ""), strict=True))
 
 # column names and units of the decoded binary fields (the C core's table names them)
 _XYZ = ("_x", "_y", "_z")
@@ -190,9 +233,41 @@ class Log:
 _Kind = tuple[np.ndarray, tuple[tuple[str, str], ...]]
 
 
+def _integers(name: str) -> set[int]:
+    """The indices of the fields of a message that the sensor prints as integers."""
+    bits = _INTEGER_BITS[name][0]
+    return {k for k in range(len(FIELDS[name])) if bits >> k & 1}
+
+
 def _structured(name: str, rows: np.ndarray) -> _Kind:
-    """The rows of one ASCII message kind (values, offset, line) as a structured array."""
-    return rows.view([(f, np.float64) for f, _ in FIELDS[name]] + _TAIL), FIELDS[name]
+    """The rows of one ASCII message kind (values, trailers, offset, line) as a structured
+    array: integer fields as int64, the trailers only when some record carried them."""
+    fields = FIELDS[name]
+    trailers = [c for c, _ in TRAILERS]
+    raw = rows.view(
+        [(f, np.float64) for f, _ in fields] + [(t, np.float64) for t in trailers] + _TAIL
+    )
+    kept = [t for t in TRAILERS if len(raw) and not np.isnan(raw[t[0]]).all()]
+    columns = [*fields, *kept]
+    integers = {fields[k][0] for k in _integers(name)}
+    if not integers:  # a view that skips the absent trailers: no copy
+        names = [c for c, _ in columns] + [t for t, _ in _TAIL]
+        dtype = np.dtype(
+            {
+                "names": names,
+                "formats": [raw.dtype.fields[c][0] for c in names],
+                "offsets": [raw.dtype.fields[c][1] for c in names],
+                "itemsize": raw.dtype.itemsize,
+            }
+        )
+        return raw.view(dtype), tuple(columns)
+    out = np.empty(
+        len(raw),
+        [(c, np.int64 if c in integers else np.float64) for c, _ in columns] + _TAIL,
+    )
+    for c in out.dtype.names:
+        out[c] = raw[c]
+    return out, tuple(columns)
 
 
 def _kind(header: str, register: int) -> str:
@@ -406,45 +481,81 @@ def _unsigned(name: str, v: Any) -> int:
     return i
 
 
-# printf formats of each unit, as VectorNav's firmware prints them
-_FORMATS = {
-    "deg": "{:+09.3f}",
+# printf formats of the columns, as the published sentences print them (the vectors of
+# docs/VECTORNAV_PROTOCOL.md section 2.1: A1 attitude, A2 quaternion, A8 magnetic and
+# rate, A3 acceleration, A12 and A14 INS, A16 GNSS, A17 delta theta); the columns no
+# published sentence shows fall back to their unit's format (our choice)
+_UNIT_FORMATS = {
+    "deg": "{:+08.3f}",
     "1": "{:+09.6f}",
     "Gauss": "{:+08.4f}",
     "m/s^2": "{:+07.3f}",
     "rad/s": "{:+010.6f}",
-    "s": "{:.6f}",
-    "m": "{:+09.3f}",
+    "s": "{:+09.6f}",
+    "m": "{:+012.3f}",
     "m/s": "{:+08.3f}",
+    "degC": "{:+07.3f}",
+    "kPa": "{:+08.3f}",
+    "": "{:+08.3f}",
 }
+_FORMATS = {
+    "gps_tow": "{:013.6f}",
+    "gps_week": "{:04d}",
+    "ins_status": "{:04X}",
+    "fix": "{:d}",
+    "num_sats": "{:02d}",
+    "latitude": "{:+012.8f}",
+    "longitude": "{:+013.8f}",
+    "altitude": "{:+010.3f}",
+    **{f"pos_uncertainty_{a}": "{:+08.3f}" for a in "ned"},
+    "att_uncertainty": "{:04.1f}",
+    "pos_uncertainty": "{:04.1f}",
+    "vel_uncertainty": "{:04.2f}",
+    "time_uncertainty": "{:.2E}",
+}
+# the GNSS solutions print their speed accuracy as the velocities (A16)
+_GNSS_FORMATS = {**_FORMATS, "vel_uncertainty": "{:+08.3f}"}
 
 
-def format_ascii(message: str, values: Any, checksum: str | None = "xor") -> str:
+def format_ascii(
+    message: str,
+    values: Any,
+    checksum: str | None = "xor",
+    serial_status: int | None = None,
+    serial_count: int | None = None,
+) -> str:
     """One VectorNav ASCII message, with its checksum and line end.
 
     Parameters
     ----------
     message : str
-        A key of `FIELDS` (``"YMR"``), or ``"RRG8"``, ``"RRG9"``, ``"RRG15"``,
-        ``"RRG27"`` for a register read; ``"ERR"`` for an error reply (one value,
-        the code, printed in hex); ``"RRG<id>"`` of any other register or
-        ``"WRG<id>"`` for a register's read or write reply (any number of values,
-        printed as decimal numbers).
+        A key of `FIELDS` (``"YMR"``), or ``"RRG<id>"`` for a read of a register whose
+        content is one of them (``"RRG8"`` YPR, ``"RRG63"`` INS, ...); ``"ERR"`` for an
+        error reply (one value, the code, printed in hex); ``"RRG<id>"`` of any other
+        register or ``"WRG<id>"`` for a register's read or write reply (any number of
+        values, printed as decimal numbers).
     values : sequence of float
-        The message's fields, in the order and units of `FIELDS`.
+        The message's fields, in the order and units of `FIELDS`; the integer fields
+        (``gps_week``, ``ins_status``, ``fix``, ``num_sats``) as integers.
     checksum : {"xor", "crc", None}, default "xor"
         The 8-bit XOR (``*HH``), the CRC-16 (``*HHHH``) or none (``*XX``).
+    serial_status, serial_count : int, optional
+        The trailers of register 30 after a message's fields: ``,S`` and the status
+        word in 4 hex digits, ``,T`` and the count or time in decimal (status first).
 
     Returns
     -------
     str
-        ``$VN...*HH\\r\\n``.
+        ``$VN...*HH\\r\\n``, each field printed at the sensor's width where a published
+        sentence shows it.
 
     Examples
     --------
     >>> import quatnav.vn as vn
-    >>> vn.format_ascii("YPR", [10.0, -2.5, 0.25])
-    '$VNYPR,+0010.000,-0002.500,+0000.250*5D\\r\\n'
+    >>> vn.format_ascii("YPR", [10.071, 0.278, -2.026])
+    '$VNYPR,+010.071,+000.278,-002.026*60\\r\\n'
+    >>> vn.format_ascii("YPR", [10.071, 0.278, -2.026], serial_count=1162704)
+    '$VNYPR,+010.071,+000.278,-002.026,T1162704*2F\\r\\n'
     """
     if message == "ERR":
         (code,) = values
@@ -454,25 +565,31 @@ def format_ascii(message: str, values: Any, checksum: str | None = "xor") -> str
         if not 0 <= register <= 255:
             raise ValueError(f"register {register} is not 0 to 255")
         if message[:3] == "RRG" and register in _REGISTERS:
-            header, fields = f"VNRRG,{register:02d}", FIELDS[_REGISTERS[register]]
+            header, kind = f"VNRRG,{register:02d}", _REGISTERS[register]
         else:
             parts = [f"{float(v):.10g}" for v in values]
             return _sentence(",".join([f"VN{message[:3]}", f"{register:02d}", *parts]), checksum)
     elif message in FIELDS:
-        header, fields = f"VN{message}", FIELDS[message]
+        header, kind = f"VN{message}", message
     else:
         raise ValueError(f"unknown message {message!r}; one of {sorted(FIELDS)}")
+    fields = FIELDS[kind]
     vals = list(values)
     if len(vals) != len(fields):
         raise ValueError(f"{message} has {len(fields)} fields, got {len(vals)} values")
+    formats = _GNSS_FORMATS if kind in ("GPS", "GPE", "G2S", "G2E") else _FORMATS
+    integers = _integers(kind)
     parts = []
-    for (name, unit), v in zip(fields, vals, strict=True):
-        if name == "status":
-            parts.append(f"{int(v):04X}")
-        elif name == "week":
-            parts.append(f"{int(v)}")
-        else:
-            parts.append(_FORMATS[unit].format(v))
+    for k, ((name, unit), v) in enumerate(zip(fields, vals, strict=True)):
+        form = formats.get(name, _UNIT_FORMATS[unit])
+        parts.append(form.format(_unsigned(name, v) if k in integers else v))
+    if serial_status is not None:
+        status = _unsigned("serial_status", serial_status)
+        if status > 0xFFFF:
+            raise ValueError(f"serial_status is 4 hex digits, not {serial_status!r}")
+        parts.append(f"S{status:04X}")
+    if serial_count is not None:
+        parts.append(f"T{_unsigned('serial_count', serial_count)}")
     return _sentence(",".join([header, *parts]), checksum)
 
 
@@ -543,14 +660,21 @@ def iter_messages(
 def _record(event: tuple[Any, ...]) -> Record:
     kind = event[0]
     if kind == "ascii":
-        _, header, register, values, offset, line = event
+        _, header, register, values, offset, line, trailers = event
         if header == "ERR":
             code = int(values[0])
             return Record(kind, header, {"code": code, "meaning": _meaning(code)}, offset, line)
         if header in _REPLIES:
             named = {f"value{k + 1}": v for k, v in enumerate(values)}
         else:
-            named = dict(zip((f for f, _ in FIELDS[header]), values, strict=True))
+            integers = _integers(header)
+            named = {
+                f: int(v) if k in integers else v
+                for k, ((f, _), v) in enumerate(zip(FIELDS[header], values, strict=True))
+            }
+            for (column, _), v in zip(TRAILERS, trailers, strict=True):
+                if v == v:  # NaN: the record did not carry it
+                    named[column] = int(v)
         return Record(kind, _kind(header, register), named, offset, line)
     if kind == "binary":
         _, packet, offset, line = event

@@ -1,14 +1,12 @@
 /*
  * ascii.c — one ASCII message parsed: its checksum checked, its header (or
  * register) looked up, its comma-separated values read, the optional
- * trailers of register 30 accepted; the sensor's replies ($VNERR, register
+ * trailers of register 30 read; the sensor's replies ($VNERR, register
  * responses without a message of their own) read as such.
  */
 #include "vn_private.h"
 
 #include <math.h>
-
-#define INS_STATUS_FIELD 2 /* $VNINS prints its status word in hex */
 
 /* Whether the body s[0..n) of a sentence whose checksum verified starts with
  * another talker's header: NMEA's address field (talker and sentence type,
@@ -49,6 +47,9 @@ static qn_vn_status parse_error(const char *p, const char *end, qn_vn_ascii *msg
         return QN_VN_MALFORMED;
     msg->type = QN_VN_ERR;
     msg->reg = 0;
+    msg->trailers = 0;
+    msg->status = 0;
+    msg->count = 0;
     msg->n = 1;
     msg->v[0] = (double)code;
     return QN_VN_OK;
@@ -73,6 +74,49 @@ static qn_vn_status parse_register(const char *p, const char *end, qn_vn_ascii_t
     msg->type = type;
     msg->reg = (int)reg;
     msg->n = k;
+    msg->trailers = 0;
+    msg->status = 0;
+    msg->count = 0;
+    return QN_VN_OK;
+}
+
+/* A field printed as an integer: hex digits or decimal ones, nothing else. */
+static int parse_integer(const char *p, const char *q, int hex, double *out)
+{
+    unsigned long h;
+    if (!hex)
+        return qn_vn_parse_unsigned(p, (size_t)(q - p), out);
+    if (!qn_vn_parse_hex(p, (size_t)(q - p), &h))
+        return 0;
+    *out = (double)h;
+    return 1;
+}
+
+/* The optional trailers of register 30 in p[0..end), after the fields: ",S" +
+ * 4 hex digits of status, then ",T" + a decimal count or time, each at most
+ * once and in that order (the status first when both are on). */
+static qn_vn_status parse_trailers(const char *p, const char *end, qn_vn_ascii *msg)
+{
+    const char *q;
+    unsigned long h;
+    msg->trailers = 0;
+    msg->status = 0;
+    msg->count = 0;
+    for (; p != end; p = q) {
+        size_t len;
+        p++; /* the comma */
+        q = qn_vn_field_end(p, end);
+        len = (size_t)(q - p);
+        if (msg->trailers == 0 && len == 5 && p[0] == 'S' && qn_vn_parse_hex(p + 1, 4, &h)) {
+            msg->status = (unsigned)h;
+            msg->trailers = QN_VN_TRAILER_STATUS;
+        } else if (!(msg->trailers & QN_VN_TRAILER_COUNT) && len >= 2 && p[0] == 'T' &&
+                   qn_vn_parse_unsigned(p + 1, len - 1, &msg->count)) {
+            msg->trailers |= QN_VN_TRAILER_COUNT;
+        } else {
+            return QN_VN_MALFORMED;
+        }
+    }
     return QN_VN_OK;
 }
 
@@ -82,8 +126,9 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
     const qn_vn_message_info *spec;
     const char *p, *q, *const end = text + star;
     size_t i;
-    unsigned long h, reg = 0;
-    int is_register, is_write, k, hex_field, trailers = 0; /* trailers: 1 when S seen, 2 when T */
+    unsigned long reg = 0;
+    unsigned integers;
+    int is_register, is_write, k;
     /* the header ends at the first comma */
     for (i = 3; i < star && text[i] != ','; i++)
         ;
@@ -113,13 +158,12 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
             return QN_VN_MALFORMED;
         p = q + 1;
     }
-    hex_field = spec->type == QN_VN_INS ? INS_STATUS_FIELD : -1;
+    integers = spec->integers;
     for (k = 0;; p = q + 1) {
-        if (k == hex_field) {
+        if (integers >> k & 1u) {
             q = qn_vn_field_end(p, end);
-            if (!qn_vn_parse_hex(p, (size_t)(q - p), &h))
+            if (!parse_integer(p, q, (int)(spec->hex >> k & 1u), &msg->v[k]))
                 return QN_VN_MALFORMED;
-            msg->v[k] = (double)h;
         } else {
             q = qn_vn_parse_number(p, end, &msg->v[k]);
             if (q == 0 || (q != end && *q != ','))
@@ -130,21 +174,8 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
         if (q == end)
             return QN_VN_MALFORMED; /* too few values */
     }
-    /* optional trailers (register 30): ",S" + 4 hex digits of status, then ",T" +
-     * a decimal count; covered by the checksum, not reported */
-    while (q != end) {
-        double v;
-        size_t len;
-        p = q + 1;
-        len = (size_t)((q = qn_vn_field_end(p, end)) - p);
-        if (trailers == 0 && len == 5 && p[0] == 'S' && qn_vn_parse_hex(p + 1, 4, &h))
-            trailers = 1;
-        else if (trailers < 2 && len >= 2 && p[0] == 'T' && p[1] != '+' && p[1] != '-' &&
-                 qn_vn_parse_decimal(p + 1, len - 1, &v))
-            trailers = 2;
-        else
-            return QN_VN_MALFORMED;
-    }
+    if (parse_trailers(q, end, msg) != QN_VN_OK)
+        return QN_VN_MALFORMED;
     msg->n = spec->fields;
     msg->type = spec->type;
     msg->reg = (int)reg;

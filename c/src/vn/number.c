@@ -1,7 +1,8 @@
 /*
  * number.c — the numbers of ASCII messages read without the C library (strtod
  * depends on the locale): hex status words and checksums, and decimals of any
- * form (the common ones take the fast path in vn_private.h first).
+ * form (the common ones take the fast path in vn_private.h first), and the
+ * integers of fields and trailers.
  */
 #include "vn_private.h"
 
@@ -30,6 +31,21 @@ int qn_vn_parse_hex(const char *s, size_t n, unsigned long *out)
         v = v * 16 + (unsigned long)d;
     }
     *out = v;
+    return 1;
+}
+
+int qn_vn_parse_unsigned(const char *s, size_t n, double *out)
+{
+    size_t i;
+    unsigned long long v = 0;
+    if (n == 0 || n > 15)
+        return 0;
+    for (i = 0; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9')
+            return 0;
+        v = v * 10 + (unsigned long long)(s[i] - '0');
+    }
+    *out = (double)v;
     return 1;
 }
 

@@ -39,6 +39,10 @@ int qn_vn_parse_hex(const char *s, size_t n, unsigned long *out);
  * is not one */
 int qn_vn_parse_decimal(const char *s, size_t n, double *out);
 
+/* s[0..n-1] as an unsigned decimal integer of 1..15 digits (exact as a
+ * double); 0 if it is not one */
+int qn_vn_parse_unsigned(const char *s, size_t n, double *out);
+
 /* the end of the field that starts at s: the next comma, or end */
 static inline const char *qn_vn_field_end(const char *s, const char *end)
 {

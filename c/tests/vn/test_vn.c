@@ -30,6 +30,8 @@ static qn_vn_status parse_xor(const char *body, qn_vn_ascii *m)
     return parse(text, 0, m);
 }
 
+#include "test_ascii_messages.h"
+
 /* The sensor's replies: $VNERR with its code, and register responses of
  * registers without a message of their own, read and written. */
 static void test_replies(void)
@@ -265,7 +267,6 @@ static void test_tables(void)
     size_t n, k, j;
     const qn_vn_message_info *m = qn_vn_ascii_messages(&n);
     const qn_vn_code_name *r;
-    CHECK(n == 8, "eight ASCII messages");
     for (k = 0; k < n; k++) {
         char text[160];
         qn_vn_ascii msg;
@@ -757,6 +758,7 @@ int main(int argc, char **argv)
     test_ascii();
     test_replies();
     test_tables();
+    test_ascii_messages();
     test_binary();
     test_corruption();
     test_framing();

@@ -16,6 +16,7 @@
 #include "vn_records.h"
 
 const char *const qn_vn_tail_cells[TAIL_CELLS] = {[TAIL_OFFSET] = "offset", [TAIL_LINE] = "line"};
+const char *const qn_vn_trailer_cells[ASCII_TRAILER_CELLS] = {"serial_status", "serial_count"};
 const char *const qn_vn_rejected_cells[REJECTED_CELLS] = {
     [REJECTED_OFFSET] = "offset",
     [REJECTED_LENGTH] = "length",
@@ -151,13 +152,25 @@ int collect(const qn_vn_event *ev, void *ctx)
             v[1 + k] = k < ev->ascii.n ? ev->ascii.v[k] : NAN;
         return rows_put(&G->rows, v, 1 + QN_VN_MAX_FIELDS) && put_tail(&G->rows, ev);
     }
-    return rows_put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) && put_tail(&G->rows, ev);
+    if (ev->ascii.type == QN_VN_ERR)
+        return rows_put(&G->rows, ev->ascii.v, 1) && put_tail(&G->rows, ev);
+    {
+        /* the message's values, then its trailers of register 30 (NaN when absent) */
+        double t[ASCII_TRAILER_CELLS];
+        t[0] = ev->ascii.trailers & QN_VN_TRAILER_STATUS ? (double)ev->ascii.status : NAN;
+        t[1] = ev->ascii.trailers & QN_VN_TRAILER_COUNT ? ev->ascii.count : NAN;
+        return rows_put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) &&
+               rows_put(&G->rows, t, ASCII_TRAILER_CELLS) && put_tail(&G->rows, ev);
+    }
 }
 
 size_t group_values(qn_vn_ascii_type type)
 {
-    return type == QN_VN_RRG || type == QN_VN_WRG ? 1 + QN_VN_MAX_FIELDS
-                                                  : (size_t)qn_vn_ascii_fields(type);
+    if (type == QN_VN_RRG || type == QN_VN_WRG)
+        return 1 + QN_VN_MAX_FIELDS;
+    if (type == QN_VN_ERR)
+        return 1;
+    return (size_t)qn_vn_ascii_fields(type) + ASCII_TRAILER_CELLS;
 }
 
 void free_collected(collected *c)

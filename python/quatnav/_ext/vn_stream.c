@@ -2,14 +2,17 @@
  * vn_stream.c — VnStream: the core's stream parser as a Python object, for
  * live input (quatnav.vn.iter_messages). feed(data) -> list of events,
  * finish() -> the events of what was held:
- *   ("ascii", header, register, (values...), offset, line)
+ *   ("ascii", header, register, (values...), offset, line, (serial_status, serial_count))
  *   ("binary", packet bytes, offset, line)
  *   ("rejected", reason code, offset, length, line)
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
+#include <math.h>
+
 #include "module.h"
+
 #include "vn_records.h"
 
 typedef struct {
@@ -44,8 +47,12 @@ static PyObject *event_tuple(const qn_vn_event *ev)
             PyTuple_SET_ITEM(vals, i, PyFloat_FromDouble(ev->ascii.v[i]));
         if (vals == NULL)
             return NULL;
-        t = Py_BuildValue("(ssiOKk)", "ascii", qn_vn_ascii_header(ev->ascii.type), ev->ascii.reg,
-                          vals, ev->offset, ev->line);
+        /* then the trailers of register 30, NaN when absent (as in VnReader's rows) */
+        t = Py_BuildValue(
+            "(ssiOKk(dd))", "ascii", qn_vn_ascii_header(ev->ascii.type), ev->ascii.reg, vals,
+            ev->offset, ev->line,
+            ev->ascii.trailers & QN_VN_TRAILER_STATUS ? (double)ev->ascii.status : NAN,
+            ev->ascii.trailers & QN_VN_TRAILER_COUNT ? ev->ascii.count : NAN);
         Py_DECREF(vals);
         return t;
     }

@@ -28,7 +28,7 @@ static PyObject *table_tuple(const void *table, size_t n, PyObject *(*item)(cons
 static PyObject *message_item(const void *table, size_t k)
 {
     const qn_vn_message_info *m = (const qn_vn_message_info *)table + k;
-    return Py_BuildValue("(sii)", m->header, m->fields, m->reg);
+    return Py_BuildValue("(siiII)", m->header, m->fields, m->reg, m->integers, m->hex);
 }
 
 static PyObject *field_item(const void *table, size_t k)
@@ -50,7 +50,9 @@ static PyObject *name_item(const void *table, size_t k)
 }
 
 /* The module constants, tuples of:
- *   ASCII_MESSAGES  (header, number of values, register or 0)
+ *   ASCII_MESSAGES  (header, number of values, register or 0, bits of the integer
+ *                   fields, bits of the hex ones)
+ *   ASCII_TRAILERS  the names of the trailer cells after an async message's values
  *   BINARY_TABLE    (group, bit, count, name, is_integer) of each decodable field
  *   REASONS         (code, name) of each rejection reason
  *   ERROR_CODES     (code, meaning) of each error a sensor reports in $VNERR
@@ -64,9 +66,10 @@ int qn_py_add_vn_tables(PyObject *m)
     const qn_vn_field_info *fields = qn_vn_binary_fields(&nf);
     const qn_vn_code_name *reasons = qn_vn_reasons(&nr);
     const qn_vn_code_name *errors = qn_vn_errors(&ne);
-    PyObject *t[7];
-    const char *const names[7] = {"ASCII_MESSAGES", "BINARY_TABLE", "REASONS", "ROW_TAIL",
-                                  "REJECTED_ROW", "ERROR_CODES", "MAX_FIELDS"};
+    PyObject *t[8];
+    const char *const names[8] = {"ASCII_MESSAGES", "BINARY_TABLE", "REASONS",
+                                  "ROW_TAIL",       "REJECTED_ROW", "ERROR_CODES",
+                                  "MAX_FIELDS",     "ASCII_TRAILERS"};
     int k, ok = 1;
     t[0] = table_tuple(messages, nm, message_item);
     t[1] = table_tuple(fields, nf, field_item);
@@ -75,7 +78,8 @@ int qn_py_add_vn_tables(PyObject *m)
     t[4] = table_tuple(qn_vn_rejected_cells, REJECTED_CELLS, name_item);
     t[5] = table_tuple(errors, ne, code_name_item);
     t[6] = PyLong_FromLong(QN_VN_MAX_FIELDS);
-    for (k = 0; k < 7; k++) {
+    t[7] = table_tuple(qn_vn_trailer_cells, ASCII_TRAILER_CELLS, name_item);
+    for (k = 0; k < 8; k++) {
         ok = ok && t[k] != NULL && PyModule_AddObjectRef(m, names[k], t[k]) == 0;
         Py_XDECREF(t[k]);
     }
