@@ -633,3 +633,249 @@ def test_mixed_stream_is_independent_of_threads_and_chunks(
     assert len(one.messages["ERR"]) == 20_000 and len(one.messages["WRG6"]) == 20_000
     monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
     _same(vn.read(data, threads=threads), one)
+
+
+# --- every async ASCII message: published sentences, register reads by name, the
+# trailers of register 30, field counts, chunks and threads ------------------------------
+
+# published sentences (docs/VECTORNAV_PROTOCOL.md section 2.1), their checksums as printed,
+# with the kind each is read as and its values by column
+PUBLISHED = {
+    "A12": (
+        "$VNRRG,63,333811.902862,1694,0004,+009.500,-004.754,-000.225,+32.95602815,"
+        "-096.71424297,+00171.195,-000.840,-000.396,-000.109,07.8,01.6,0.23*5F",
+        "RRG63",
+        [
+            333811.902862,
+            1694,
+            0x0004,
+            9.5,
+            -4.754,
+            -0.225,
+            32.95602815,
+            -96.71424297,
+            171.195,
+            -0.84,
+            -0.396,
+            -0.109,
+            7.8,
+            1.6,
+            0.23,
+        ],
+    ),
+    "A13": (
+        "$VNINS,224159.474991,2048,8085,-149.042,+013.639,+010.915,+40.09623362,"
+        "-088.20139124,+00204.179,+000.023,+000.007,-000.248,20.5,02.5,0.20*6F",
+        "INS",
+        [
+            224159.474991,
+            2048,
+            0x8085,
+            -149.042,
+            13.639,
+            10.915,
+            40.09623362,
+            -88.20139124,
+            204.179,
+            0.023,
+            0.007,
+            -0.248,
+            20.5,
+            2.5,
+            0.2,
+        ],
+    ),
+    "A14": (
+        "$VNINS,000241.350006,0000,8080,-051.757,+019.129,+047.031,+00.00000000,"
+        "+000.00000000,+00000.000,+000.000,+000.000,+000.000,90.0,00.0,0.00*6F",
+        "INS",
+        [241.350006, 0, 0x8080, -51.757, 19.129, 47.031, 0, 0, 0, 0, 0, 0, 90.0, 0, 0],
+    ),
+    "A16": (
+        "$VNRRG,58,333733.000159,1694,3,05,+32.95622080,-096.71415970,+00169.457,"
+        "-000.850,-000.580,-002.860,+005.573,+003.644,+009.760,+003.320,2.00E-08*0E",
+        "RRG58",
+        [
+            333733.000159,
+            1694,
+            3,
+            5,
+            32.9562208,
+            -96.7141597,
+            169.457,
+            -0.85,
+            -0.58,
+            -2.86,
+            5.573,
+            3.644,
+            9.76,
+            3.32,
+            2e-08,
+        ],
+    ),
+    "A17": (
+        "$VNRRG,80,+0.665016,-000.119,-000.409,-000.025,+000.011,-000.084,-006.702*6A",
+        "RRG80",
+        [0.665016, -0.119, -0.409, -0.025, 0.011, -0.084, -6.702],
+    ),
+    "A11": (
+        "$VNYBA,+059.745,+003.857,-004.949,+00.001,-00.008,+00.150,+00.000478,-00.000896,"
+        "-00.001366*5B",
+        "YBA",
+        [59.745, 3.857, -4.949, 0.001, -0.008, 0.15, 0.000478, -0.000896, -0.001366],
+    ),
+    "A1": ("$VNRRG,8,+006.271,+000.031,-002.000*66", "RRG8", [6.271, 0.031, -2.0]),
+}
+# the published sentences format_ascii writes back byte for byte (the others print
+# widths that differ between units and firmware: mag, gyro, register ids without "0")
+REWRITTEN = ("A12", "A13", "A14", "A16", "A17")
+
+
+def _message_of(kind: str) -> str:
+    return vn._REGISTERS[int(kind[3:])] if kind.startswith("RRG") else kind
+
+
+@pytest.mark.parametrize("name", sorted(PUBLISHED))
+def test_published_sentence_values(name: str) -> None:
+    text, kind, values = PUBLISHED[name]
+    log = vn.read((text + "\r\n").encode())
+    assert len(log.rejected) == 0 and list(log.messages) == [kind]
+    fields = vn.FIELDS[_message_of(kind)]
+    assert log.fields[kind] == fields
+    assert [log.messages[kind][0][c] for c, _ in fields] == values
+    if name in REWRITTEN:
+        assert vn.format_ascii(kind, values) == text + "\r\n"
+
+
+def test_integer_fields_are_integers() -> None:
+    log = vn.read((PUBLISHED["A16"][0] + "\r\n" + PUBLISHED["A13"][0] + "\r\n").encode())
+    gps, ins = log.messages["RRG58"], log.messages["INS"]
+    assert [gps.dtype[c] for c in ("gps_week", "fix", "num_sats")] == [np.dtype(np.int64)] * 3
+    assert [ins.dtype[c] for c in ("gps_week", "ins_status")] == [np.dtype(np.int64)] * 2
+    assert ins.dtype["gps_tow"] == np.float64 and int(ins["ins_status"][0]) == 0x8085
+    assert vn.format_ascii("INS", PUBLISHED["A13"][2]).split(",")[3] == "8085"  # hex
+    with pytest.raises(ValueError, match="gps_week"):
+        vn.format_ascii("GPS", [1.0, 2048.5, *sample_values("GPS")[2:]])
+
+
+@pytest.mark.parametrize("kind", sorted(vn.FIELDS))
+def test_every_message_and_its_register_by_name(kind: str) -> None:
+    register = next(r for r, h in vn._REGISTERS.items() if h == kind)
+    values = sample_values(kind)
+    text = vn.format_ascii(kind, values) + vn.format_ascii(f"RRG{register}", values)
+    log = vn.read(text.encode())
+    assert len(log.rejected) == 0
+    assert list(log.messages) == [kind, f"RRG{register}"]
+    for name in log.messages:
+        assert log.fields[name] == vn.FIELDS[kind]
+        assert [log.messages[name][0][c] for c, _ in vn.FIELDS[kind]] == values
+    records = list(vn.iter_messages(io.BytesIO(text.encode())))
+    assert [r.name for r in records] == [kind, f"RRG{register}"]
+    assert [list(r.values.values()) for r in records] == [values, values]
+
+
+def test_register_numbers_are_the_manuals() -> None:
+    """Each measurement register reads as its message (PL genRead*, SDK Registers.hpp)."""
+    assert vn._REGISTERS == {
+        8: "YPR", 9: "QTN", 15: "QMR", 17: "MAG", 18: "ACC", 19: "GYR", 20: "MAR",
+        27: "YMR", 54: "IMU", 58: "GPS", 59: "GPE", 63: "INS", 64: "INE", 72: "ISL",
+        73: "ISE", 80: "DTV", 103: "G2S", 104: "G2E", 115: "HVE", 239: "YBA", 240: "YIA",
+    }  # fmt: skip
+    # a register without a message stays generic
+    log = vn.read(vn.format_ascii("RRG5", [115200]).encode())
+    assert log.fields["RRG5"] == (("count", "1"), ("value1", ""))
+
+
+@pytest.mark.parametrize("status", [None, 0x00A5])
+@pytest.mark.parametrize("count", [None, 1162704])
+def test_trailers_are_columns_where_present(status: int | None, count: int | None) -> None:
+    values = sample_values("QMR")
+    log = vn.read(vn.format_ascii("QMR", values, serial_status=status, serial_count=count).encode())
+    assert len(log.rejected) == 0
+    want = [
+        (c, u, v) for (c, u), v in zip(vn.TRAILERS, (status, count), strict=True) if v is not None
+    ]
+    assert log.fields["QMR"] == vn.FIELDS["QMR"] + tuple((c, u) for c, u, _ in want)
+    row = log.messages["QMR"][0]
+    assert row.dtype.names == (*(c for c, _ in log.fields["QMR"]), "offset", "line")
+    assert [row[c] for c, _, _ in want] == [v for _, _, v in want]
+    assert [row[c] for c, _ in vn.FIELDS["QMR"]] == values
+    (record,) = vn.iter_messages(
+        io.BytesIO(
+            vn.format_ascii("QMR", values, serial_status=status, serial_count=count).encode()
+        )
+    )
+    assert {c: record.values[c] for c, _, _ in want} == {c: v for c, _, v in want}
+    assert set(record.values) == {c for c, _ in vn.FIELDS["QMR"]} | {c for c, _, _ in want}
+
+
+def test_trailers_are_nan_in_records_without_them() -> None:
+    values = sample_values("INS")
+    text = (
+        vn.format_ascii("INS", values)
+        + vn.format_ascii("INS", values, serial_count=7)
+        + vn.format_ascii("INS", values, serial_status=0xFFFF, serial_count=8)
+        + vn.format_ascii("YPR", [1, 2, 3])
+        + vn.format_ascii("RRG63", values, serial_status=1)
+    )
+    log = vn.read(text.encode())
+    ins = log.messages["INS"]
+    assert np.isnan(ins["serial_status"][:2]).all() and ins["serial_status"][2] == 0xFFFF
+    assert np.isnan(ins["serial_count"][0]) and list(ins["serial_count"][1:]) == [7, 8]
+    assert log.fields["YPR"] == vn.FIELDS["YPR"]  # no record of it carried one
+    assert log.fields["RRG63"] == (*vn.FIELDS["INS"], ("serial_status", "1"))
+    assert [r[0] for r in vn.read(PUBLISHED["A13"][0].encode()).fields["INS"]][:3] == [
+        "gps_tow",
+        "gps_week",
+        "ins_status",
+    ]
+
+
+@pytest.mark.parametrize(
+    "trailer",
+    [",T123,S00A5", ",S00A5,S00A5", ",S0A5", ",T+12", ",T1.5", ",T", ",S00G5", ",X12", ","],
+)
+def test_malformed_trailers(trailer: str) -> None:
+    body = vn.format_ascii("YPR", [1, 2, 3])[1:].split("*")[0] + trailer
+    assert list(vn.read(_with_xor(body).encode()).rejected["reason"]) == ["malformed"]
+
+
+@pytest.mark.parametrize("kind", sorted(vn.FIELDS))
+def test_wrong_field_counts_are_malformed(kind: str) -> None:
+    register = next(r for r, h in vn._REGISTERS.items() if h == kind)
+    for head in (f"VN{kind}", f"VNRRG,{register}"):
+        fields = vn.format_ascii(kind, sample_values(kind))[1:].split("*")[0].split(",")[1:]
+        fewer, more = ",".join([head, *fields[:-1]]), ",".join([head, *fields, "1.0"])
+        log = vn.read((_with_xor(fewer) + _with_xor(more)).encode())
+        assert list(log.rejected["reason"]) == ["malformed", "malformed"], head
+
+
+def _every_message_stream(repeat: int) -> bytes:
+    """Every message and its register read, with and without trailers, the sensor's
+    replies and some damage between."""
+    lines = []
+    for k, kind in enumerate(sorted(vn.FIELDS)):
+        register = next(r for r, h in vn._REGISTERS.items() if h == kind)
+        status, count = [(None, None), (5, None), (None, 9), (0xFFFF, 123456)][k % 4]
+        lines.append(
+            vn.format_ascii(kind, sample_values(kind), serial_status=status, serial_count=count)
+        )
+        lines.append(vn.format_ascii(f"RRG{register}", sample_values(kind), checksum="crc"))
+    lines += [vn.format_ascii("ERR", [3]), "noise", "$VNINS,1,2*00\r\n"]
+    return ("".join(lines) * repeat).encode()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_every_message_is_independent_of_threads_and_chunks(
+    threads: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = _every_message_stream(4000)  # 9 MB
+    one = vn.read(data, threads=1)
+    assert {len(a) for a in one.messages.values()} == {4000}
+    assert len(one.messages) == 2 * len(vn.FIELDS) + 1
+    assert Counter(one.rejected["reason"].tolist()) == {"garbage": 4000, "bad checksum": 4000}
+    monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
+    _same(vn.read(data, threads=threads), one)
+    small = data[: len(data) // 400]
+    records = list(vn.iter_messages(io.BytesIO(small), chunk_size=7))
+    assert records == list(vn.iter_messages(io.BytesIO(small), chunk_size=4096))

@@ -9,7 +9,10 @@
  * does (the next byte cannot continue it), a rejected sentence is rejected
  * for the reason it has alone, and the same events come out whatever the
  * chunk size, and from a fresh parser started where an event ends (what the
- * threads of the binding rely on: vn_parallel.c).
+ * threads of the binding rely on: vn_parallel.c). An accepted async message
+ * (or register read of one) has its table's field count, its integer fields
+ * integers, its trailers within their widths, and re-parses to the same
+ * values and trailers.
  */
 #include "quatnav_vn.h"
 
@@ -46,6 +49,45 @@ static void rewrite(const unsigned char *packet, size_t n)
         nfloat += (size_t)table[k].count;
     }
     if (qn_vn_binary_write(ks, m, floats, ints, out, sizeof out) == n && memcmp(out, packet, n) != 0)
+        abort();
+}
+
+/* the row of the table of messages of type, or NULL for a reply */
+static const qn_vn_message_info *message_row(qn_vn_ascii_type type)
+{
+    size_t n, k;
+    const qn_vn_message_info *m = qn_vn_ascii_messages(&n);
+    for (k = 0; k < n; k++)
+        if (m[k].type == type)
+            return &m[k];
+    return 0;
+}
+
+static int is_count(double v, double most)
+{
+    return v >= 0 && v <= most && v == (double)(unsigned long long)v;
+}
+
+/* An accepted message, and its re-parse from its own bytes, against the table. */
+static void check_message(const qn_vn_ascii *msg, const qn_vn_ascii *again)
+{
+    const qn_vn_message_info *m = message_row(msg->type);
+    int k;
+    if (m == 0)
+        return;
+    if (msg->n != m->fields || (msg->reg != 0 && msg->reg != m->reg) ||
+        (msg->trailers & ~(QN_VN_TRAILER_STATUS | QN_VN_TRAILER_COUNT)) != 0 ||
+        msg->status > 0xFFFFu || !is_count(msg->count, 999999999999999.0) ||
+        (!(msg->trailers & QN_VN_TRAILER_STATUS) && msg->status != 0) ||
+        (!(msg->trailers & QN_VN_TRAILER_COUNT) && msg->count != 0))
+        abort();
+    for (k = 0; k < m->fields; k++)
+        if (m->integers >> k & 1u &&
+            !is_count(msg->v[k], m->hex >> k & 1u ? 4294967295.0 : 999999999999999.0))
+            abort();
+    if (again->type != msg->type || again->reg != msg->reg || again->trailers != msg->trailers ||
+        again->status != msg->status || again->count != msg->count ||
+        memcmp(again->v, msg->v, sizeof msg->v[0] * (size_t)msg->n) != 0)
         abort();
 }
 
@@ -106,6 +148,7 @@ static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned lo
                     ev.ascii.n < 0 || ev.ascii.n > QN_VN_MAX_FIELDS || ev.ascii.reg < 0 ||
                     ev.ascii.reg > 255)
                     abort();
+                check_message(&ev.ascii, &again);
             }
             if (ev.kind == QN_VN_EVENT_REJECTED &&
                 (ev.reason == QN_VN_BAD_CHECKSUM || ev.reason == QN_VN_NO_CHECKSUM ||
