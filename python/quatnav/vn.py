@@ -182,7 +182,9 @@ class Log:
     ----------
     messages : dict of str to numpy structured array
         One array per message kind: ``"YMR"`` for ``$VNYMR`` lines, ``"RRG15"`` for
-        reads of register 15, ... (fields as in `FIELDS`); ``"ERR"`` for the
+        reads of register 15, ... (fields as in `FIELDS`, the integer ones as int64,
+        then the `TRAILERS` ``serial_status`` and ``serial_count`` when some record of
+        the kind carried them, NaN in those that did not); ``"ERR"`` for the
         sensor's ``$VNERR`` replies (``code`` and its ``meaning`` from
         `ERROR_CODES`); ``"RRG5"``, ``"WRG6"``, ... for the read and write
         replies of each register without a message of its own (``count``, the
@@ -611,7 +613,8 @@ class Record(NamedTuple):
 
     kind: str  # "ascii", "binary" or "rejected"
     name: str  # "YMR", "RRG15", "ERR", "WRG6", "binary"; a rejected run's reason (REASONS)
-    values: dict[str, Any]  # field -> value in the sensor's units (empty when rejected)
+    # field -> value in the sensor's units, and the trailers it carried (empty when rejected)
+    values: dict[str, Any]
     offset: int  # byte offset in the stream
     line: int  # line number, from 1
     length: int = 0  # bytes (rejected runs)
