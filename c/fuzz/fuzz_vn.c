@@ -77,16 +77,16 @@ static void check_message(const qn_vn_ascii *msg, const qn_vn_ascii *again)
         return;
     if (msg->n != m->fields || (msg->reg != 0 && msg->reg != m->reg) ||
         (msg->trailers & ~(QN_VN_TRAILER_STATUS | QN_VN_TRAILER_COUNT)) != 0 ||
-        msg->status > 0xFFFFu || !is_count(msg->count, 999999999999999.0) ||
-        (!(msg->trailers & QN_VN_TRAILER_STATUS) && msg->status != 0) ||
-        (!(msg->trailers & QN_VN_TRAILER_COUNT) && msg->count != 0))
+        (msg->trailers & QN_VN_TRAILER_STATUS && msg->status > 0xFFFFu) ||
+        (msg->trailers & QN_VN_TRAILER_COUNT && !is_count(msg->count, 999999999999999.0)))
         abort();
     for (k = 0; k < m->fields; k++)
         if (m->integers >> k & 1u &&
             !is_count(msg->v[k], m->hex >> k & 1u ? 4294967295.0 : 999999999999999.0))
             abort();
     if (again->type != msg->type || again->reg != msg->reg || again->trailers != msg->trailers ||
-        again->status != msg->status || again->count != msg->count ||
+        (msg->trailers & QN_VN_TRAILER_STATUS && again->status != msg->status) ||
+        (msg->trailers & QN_VN_TRAILER_COUNT && again->count != msg->count) ||
         memcmp(again->v, msg->v, sizeof msg->v[0] * (size_t)msg->n) != 0)
         abort();
 }

@@ -88,15 +88,17 @@ typedef enum {
  * prints as integers (week, fix, satellites) must be unsigned decimal
  * integers, and those printed in hex (the INS status) hex digits; both come
  * out exactly as doubles. The trailers of register 30 after a message's
- * fields are in status and count, with trailers saying which were present. */
+ * fields are in status and count, with trailers saying which were present
+ * (each is set only when present: left alone, the common case costs no
+ * stores). */
 typedef struct {
     qn_vn_ascii_type type;
     int reg;
     int n;                          /* number of values */
     double v[QN_VN_MAX_FIELDS];     /* in the order and units of the sensor */
     unsigned trailers;              /* QN_VN_TRAILER_STATUS | QN_VN_TRAILER_COUNT */
-    unsigned status;                /* the ",S" word, when present */
-    double count;                   /* the ",T" value, when present (exact below 2^53) */
+    unsigned status;                /* the ",S" word, only when present */
+    double count;                   /* the ",T" value, only when present (exact below 2^53) */
 } qn_vn_ascii;
 
 /* flags of qn_vn_parse_ascii */

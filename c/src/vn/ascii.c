@@ -48,8 +48,6 @@ static qn_vn_status parse_error(const char *p, const char *end, qn_vn_ascii *msg
     msg->type = QN_VN_ERR;
     msg->reg = 0;
     msg->trailers = 0;
-    msg->status = 0;
-    msg->count = 0;
     msg->n = 1;
     msg->v[0] = (double)code;
     return QN_VN_OK;
@@ -75,8 +73,6 @@ static qn_vn_status parse_register(const char *p, const char *end, qn_vn_ascii_t
     msg->reg = (int)reg;
     msg->n = k;
     msg->trailers = 0;
-    msg->status = 0;
-    msg->count = 0;
     return QN_VN_OK;
 }
 
@@ -92,16 +88,14 @@ static int parse_integer(const char *p, const char *q, int hex, double *out)
     return 1;
 }
 
-/* The optional trailers of register 30 in p[0..end), after the fields: ",S" +
+/* The optional trailers of register 30 in p[0..end), after the fields (msg's
+ * trailers cleared before): ",S" +
  * 4 hex digits of status, then ",T" + a decimal count or time, each at most
  * once and in that order (the status first when both are on). */
 static qn_vn_status parse_trailers(const char *p, const char *end, qn_vn_ascii *msg)
 {
     const char *q;
     unsigned long h;
-    msg->trailers = 0;
-    msg->status = 0;
-    msg->count = 0;
     for (; p != end; p = q) {
         size_t len;
         p++; /* the comma */
@@ -174,7 +168,8 @@ static qn_vn_status parse_fields(const char *text, size_t star, qn_vn_ascii *msg
         if (q == end)
             return QN_VN_MALFORMED; /* too few values */
     }
-    if (parse_trailers(q, end, msg) != QN_VN_OK)
+    msg->trailers = 0;
+    if (q != end && parse_trailers(q, end, msg) != QN_VN_OK)
         return QN_VN_MALFORMED;
     msg->n = spec->fields;
     msg->type = spec->type;

@@ -72,8 +72,8 @@ static void test_ascii_messages(void)
                                   (strchr(t, 'T') ? QN_VN_TRAILER_COUNT : 0u);
             CHECK(build(&m[k], 0, m[k].fields, t, &msg) == QN_VN_OK && built_values(&m[k], &msg) &&
                       msg.trailers == want &&
-                      msg.status == (want & QN_VN_TRAILER_STATUS ? 0xA5u : 0u) &&
-                      msg.count == (want & QN_VN_TRAILER_COUNT ? 123.0 : 0.0),
+                      (!(want & QN_VN_TRAILER_STATUS) || msg.status == 0xA5u) &&
+                      (!(want & QN_VN_TRAILER_COUNT) || msg.count == 123.0),
                   "trailers: none, status, count, both; their values");
         }
         for (j = 0; j < sizeof bad_trailers / sizeof bad_trailers[0]; j++)
