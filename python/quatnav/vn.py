@@ -172,6 +172,8 @@ _REPLIES = ("RRG", "WRG")
 # (offset, line); a rejected run's _ext.REJECTED_ROW (offset, length, line, reason code)
 _TAIL = [(name, np.int64) for name in _ext.ROW_TAIL]
 _REJECTED_ROW = [(name, np.int64) for name in _ext.REJECTED_ROW]
+# the cells after the row index of the side rows of trailers (8-byte floats)
+_TRAILER_CELLS = [(name, np.float64) for name in _ext.ASCII_TRAILERS]
 
 
 @dataclass(frozen=True)
@@ -241,34 +243,29 @@ def _integers(name: str) -> set[int]:
     return {k for k in range(len(FIELDS[name])) if bits >> k & 1}
 
 
-def _structured(name: str, rows: np.ndarray) -> _Kind:
-    """The rows of one ASCII message kind (values, trailers, offset, line) as a structured
-    array: integer fields as int64, the trailers only when some record carried them."""
+def _structured(name: str, rows: np.ndarray, trailers: np.ndarray | None = None) -> _Kind:
+    """The rows of one ASCII message kind (values, offset, line) as a structured array:
+    integer fields as int64, then the trailers when some record carried them, from the
+    side rows ``trailers`` (row index, status, count; NaN where a record lacked one)."""
     fields = FIELDS[name]
-    trailers = [c for c, _ in TRAILERS]
-    raw = rows.view(
-        [(f, np.float64) for f, _ in fields] + [(t, np.float64) for t in trailers] + _TAIL
-    )
-    kept = [t for t in TRAILERS if len(raw) and not np.isnan(raw[t[0]]).all()]
-    columns = [*fields, *kept]
+    raw = rows.view([(f, np.float64) for f, _ in fields] + _TAIL)
     integers = {fields[k][0] for k in _integers(name)}
-    if not integers:  # a view that skips the absent trailers: no copy
-        names = [c for c, _ in columns] + [t for t, _ in _TAIL]
-        dtype = np.dtype(
-            {
-                "names": names,
-                "formats": [raw.dtype.fields[c][0] for c in names],
-                "offsets": [raw.dtype.fields[c][1] for c in names],
-                "itemsize": raw.dtype.itemsize,
-            }
-        )
-        return raw.view(dtype), tuple(columns)
+    if not integers and trailers is None:
+        return raw, fields
+    side = None if trailers is None else trailers.view([("row", np.float64), *_TRAILER_CELLS])
+    kept = [t for t in TRAILERS if side is not None and not np.isnan(side[t[0]]).all()]
+    columns = [*fields, *kept]
     out = np.empty(
         len(raw),
         [(c, np.int64 if c in integers else np.float64) for c, _ in columns] + _TAIL,
     )
-    for c in out.dtype.names:
+    for c in raw.dtype.names:
         out[c] = raw[c]
+    if side is not None:
+        at = side["row"].astype(np.intp)
+        for c, _ in kept:
+            out[c] = np.nan
+            out[c][at] = side[c]
     return out, tuple(columns)
 
 
@@ -381,6 +378,7 @@ def read(
     parsed = reader.finish()
     raw_rejected = parsed.pop("rejected").view(_REJECTED_ROW)
     raw_binary = parsed.pop("binary")
+    raw_trailers = parsed.pop("trailers")
     kinds: dict[str, _Kind] = {}
     for (header, register), rows in parsed.items():
         if header == "ERR":
@@ -388,7 +386,8 @@ def read(
         elif header in _REPLIES:
             kinds[_kind(header, register)] = _register_rows(rows)
         else:
-            kinds[_kind(header, register)] = _structured(header, rows)
+            trailers = raw_trailers.get((header, register))
+            kinds[_kind(header, register)] = _structured(header, rows, trailers)
     rejected = np.empty(
         len(raw_rejected),
         dtype=[(f, "U30" if f == "reason" else t) for f, t in _REJECTED_ROW],

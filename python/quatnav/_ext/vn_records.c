@@ -152,32 +152,30 @@ int collect(const qn_vn_event *ev, void *ctx)
             v[1 + k] = k < ev->ascii.n ? ev->ascii.v[k] : NAN;
         return rows_put(&G->rows, v, 1 + QN_VN_MAX_FIELDS) && put_tail(&G->rows, ev);
     }
-    if (ev->ascii.type == QN_VN_ERR)
-        return rows_put(&G->rows, ev->ascii.v, 1) && put_tail(&G->rows, ev);
-    {
-        /* the message's values, then its trailers of register 30 (NaN when absent) */
-        double t[ASCII_TRAILER_CELLS];
-        t[0] = ev->ascii.trailers & QN_VN_TRAILER_STATUS ? (double)ev->ascii.status : NAN;
-        t[1] = ev->ascii.trailers & QN_VN_TRAILER_COUNT ? ev->ascii.count : NAN;
-        return rows_put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) &&
-               rows_put(&G->rows, t, ASCII_TRAILER_CELLS) && put_tail(&G->rows, ev);
+    if (ev->ascii.trailers != 0) {
+        double t[1 + ASCII_TRAILER_CELLS];
+        t[0] = (double)(G->rows.n / (8 * ((size_t)ev->ascii.n + TAIL_CELLS)));
+        t[1] = ev->ascii.trailers & QN_VN_TRAILER_STATUS ? (double)ev->ascii.status : NAN;
+        t[2] = ev->ascii.trailers & QN_VN_TRAILER_COUNT ? ev->ascii.count : NAN;
+        if (!rows_put(&G->trailers, t, 1 + ASCII_TRAILER_CELLS))
+            return 0;
     }
+    return rows_put(&G->rows, ev->ascii.v, (size_t)ev->ascii.n) && put_tail(&G->rows, ev);
 }
 
 size_t group_values(qn_vn_ascii_type type)
 {
-    if (type == QN_VN_RRG || type == QN_VN_WRG)
-        return 1 + QN_VN_MAX_FIELDS;
-    if (type == QN_VN_ERR)
-        return 1;
-    return (size_t)qn_vn_ascii_fields(type) + ASCII_TRAILER_CELLS;
+    return type == QN_VN_RRG || type == QN_VN_WRG ? 1 + QN_VN_MAX_FIELDS
+                                                  : (size_t)qn_vn_ascii_fields(type);
 }
 
 void free_collected(collected *c)
 {
     size_t g;
-    for (g = 0; g < N_KINDS; g++)
+    for (g = 0; g < N_KINDS; g++) {
         rows_free(&c->groups[g].rows);
+        rows_free(&c->groups[g].trailers);
+    }
     for (g = 0; g < N_LAYOUTS; g++)
         rows_free(&c->layouts[g].rows);
     rows_free(&c->rejected);
@@ -186,15 +184,20 @@ void free_collected(collected *c)
 
 PyObject *collected_dict(collected *c)
 {
-    PyObject *result = PyDict_New(), *bins = PyList_New(0), *rej;
+    PyObject *result = PyDict_New(), *bins = PyList_New(0), *trailers = PyDict_New(), *rej;
     size_t g;
-    for (g = 0; result != NULL && g < c->ngroups; g++) {
+    for (g = 0; result != NULL && trailers != NULL && g < c->ngroups; g++) {
         PyObject *key = Py_BuildValue("(si)", qn_vn_ascii_header(c->groups[g].type), c->groups[g].reg);
-        PyObject *a = rows_take(&c->groups[g].rows);
+        PyObject *a = rows_take(&c->groups[g].rows), *t = NULL;
         if (key == NULL || a == NULL || PyDict_SetItem(result, key, a) < 0)
+            Py_CLEAR(result);
+        else if (c->groups[g].trailers.n != 0 &&
+                 ((t = rows_take(&c->groups[g].trailers)) == NULL ||
+                  PyDict_SetItem(trailers, key, t) < 0))
             Py_CLEAR(result);
         Py_XDECREF(key);
         Py_XDECREF(a);
+        Py_XDECREF(t);
     }
     for (g = 0; bins != NULL && g < c->nlayouts; g++) {
         layout *L = &c->layouts[g];
@@ -211,11 +214,13 @@ PyObject *collected_dict(collected *c)
         Py_XDECREF(item);
     }
     rej = rows_take(&c->rejected);
-    if (result == NULL || bins == NULL || rej == NULL ||
+    if (result == NULL || bins == NULL || trailers == NULL || rej == NULL ||
         PyDict_SetItemString(result, "binary", bins) < 0 ||
+        PyDict_SetItemString(result, "trailers", trailers) < 0 ||
         PyDict_SetItemString(result, "rejected", rej) < 0)
         Py_CLEAR(result);
     Py_XDECREF(bins);
+    Py_XDECREF(trailers);
     Py_XDECREF(rej);
     return result;
 }
@@ -233,6 +238,23 @@ static int append_rows(rows *into, const rows *from, size_t k, size_t line, long
         memcpy(&v, cell, 8);
         v += delta;
         memcpy(cell, &v, 8);
+    }
+    return 1;
+}
+
+/* from's side rows of trailers appended to into's, their row indices shifted
+ * by the rows into held before */
+static int append_trailers(rows *into, const rows *from, double before)
+{
+    const size_t first = into->n, k = 8 * (1 + ASCII_TRAILER_CELLS);
+    size_t at;
+    if (!rows_put(into, from->p, from->n / 8))
+        return 0;
+    for (at = first; at < into->n; at += k) {
+        double row;
+        memcpy(&row, into->p + at, 8);
+        row += before;
+        memcpy(into->p + at, &row, 8);
     }
     return 1;
 }
@@ -277,7 +299,9 @@ int merge(collected *into, collected *from, long long delta)
     for (g = 0; g < from->ngroups; g++) {
         group *G = &from->groups[g], *H = group_of(into, G->type, G->reg);
         const size_t values = group_values(G->type);
-        if (!append_rows(&H->rows, &G->rows, values + TAIL_CELLS, values + TAIL_LINE, delta))
+        const size_t before = H->rows.n / (8 * (values + TAIL_CELLS));
+        if (!append_rows(&H->rows, &G->rows, values + TAIL_CELLS, values + TAIL_LINE, delta) ||
+            !append_trailers(&H->trailers, &G->trailers, (double)before))
             return 0;
     }
     for (l = 0; l < from->nlayouts; l++) {
@@ -298,7 +322,7 @@ void empty_collected(collected *c)
 {
     size_t g;
     for (g = 0; g < N_KINDS; g++)
-        c->groups[g].rows.n = 0;
+        c->groups[g].rows.n = c->groups[g].trailers.n = 0;
     for (g = 0; g < N_LAYOUTS; g++) {
         c->layouts[g].rows.n = 0;
         c->layouts[g].header_len = 0;

@@ -20,9 +20,11 @@ enum { REJECTED_OFFSET, REJECTED_LENGTH, REJECTED_LINE, REJECTED_REASON, REJECTE
 extern const char *const qn_vn_tail_cells[TAIL_CELLS];
 extern const char *const qn_vn_rejected_cells[REJECTED_CELLS];
 
-/* An async message's row (and a register read's decoded as one) has its
- * values, then the trailers of register 30 (status word, count or time; NaN
- * when the record had none), then the tail. Their names: _ext.ASCII_TRAILERS. */
+/* The trailers of register 30 that some ASCII records carry are kept beside
+ * their group's rows, one side row per record that has any: the record's row
+ * index, then its status word and its count or time (NaN for the one it
+ * lacks). Most logs have none, and their rows stay as narrow as the values.
+ * The names of a side row's cells after the index: _ext.ASCII_TRAILERS. */
 #define ASCII_TRAILER_CELLS 2
 extern const char *const qn_vn_trailer_cells[ASCII_TRAILER_CELLS];
 
@@ -42,7 +44,7 @@ typedef struct {
 
 /* one group of ASCII records: the async messages by type, register reads by
  * register, error replies, and the responses of other registers by read or
- * write and register; a row: the values (and a message's trailers), then the tail. A register
+ * write and register; a row: the values, then the tail. A register
  * response's values are its field count and QN_VN_MAX_FIELDS fields, NaN
  * past the count, so that its rows have one width whatever the register
  * printed. At most: the async messages, their registers, the errors and two
@@ -52,6 +54,7 @@ typedef struct {
     qn_vn_ascii_type type;
     int reg;
     rows rows;
+    rows trailers; /* side rows of 1 + ASCII_TRAILER_CELLS cells */
 } group;
 
 /* what a VnReader collects, event by event */
