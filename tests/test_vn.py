@@ -879,3 +879,28 @@ def test_every_message_is_independent_of_threads_and_chunks(
     small = data[: len(data) // 400]
     records = list(vn.iter_messages(io.BytesIO(small), chunk_size=7))
     assert records == list(vn.iter_messages(io.BytesIO(small), chunk_size=4096))
+
+
+def test_published_trailers() -> None:
+    """A7 (UM001 p.69) with each trailer, A10 with a count: the values and checksums as
+    printed, and format_ascii writes A7 back."""
+    a7_count = "$VNYPR,+010.071,+000.278,-002.026,T1162704*2F\r\n"
+    a7_status = "$VNYPR,+010.071,+000.278,-002.026,S0000*1F\r\n"
+    a10 = (
+        "$VNQMR,+0.004183,+0.001149,+0.089285,+0.995997,+00.0113,-00.2384,+00.1800,+00.020,"
+        "-00.092,-09.683,-00.000272,+00.000824,+00.000073,T0000000543*3D\r\n"
+    )
+    log = vn.read((a7_count + a7_status + a10).encode())
+    assert len(log.rejected) == 0
+    ypr, qmr = log.messages["YPR"], log.messages["QMR"]
+    assert np.isnan(ypr["serial_status"][0]) and ypr["serial_status"][1] == 0
+    assert ypr["serial_count"][0] == 1162704 and np.isnan(ypr["serial_count"][1])
+    assert log.fields["QMR"][-1] == ("serial_count", "") and qmr["serial_count"][0] == 543
+    assert qmr["qw"][0] == 0.995997 and qmr["rate_z"][0] == 0.000073
+    values = [10.071, 0.278, -2.026]
+    assert vn.format_ascii("YPR", values, serial_count=1162704) == a7_count
+    assert vn.format_ascii("YPR", values, serial_status=0) == a7_status
+    with pytest.raises(ValueError, match="serial_status"):
+        vn.format_ascii("YPR", values, serial_status=0x10000)
+    with pytest.raises(ValueError, match="serial_count"):
+        vn.format_ascii("YPR", values, serial_count=-1)
