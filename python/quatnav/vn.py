@@ -237,9 +237,10 @@ class Log:
 _Kind = tuple[np.ndarray, tuple[tuple[str, str], ...]]
 
 
-def _integers(name: str) -> set[int]:
-    """The indices of the fields of a message that the sensor prints as integers."""
-    bits = _INTEGER_BITS[name][0]
+def _integers(name: str, hex: bool = False) -> set[int]:
+    """The indices of the fields of a message that the sensor prints as integers (or, with
+    ``hex``, in hex)."""
+    bits = _INTEGER_BITS[name][hex]
     return {k for k in range(len(FIELDS[name])) if bits >> k & 1}
 
 
@@ -502,7 +503,6 @@ _UNIT_FORMATS = {
 _FORMATS = {
     "gps_tow": "{:013.6f}",
     "gps_week": "{:04d}",
-    "ins_status": "{:04X}",
     "fix": "{:d}",
     "num_sats": "{:02d}",
     "latitude": "{:+012.8f}",
@@ -579,10 +579,10 @@ def format_ascii(
     if len(vals) != len(fields):
         raise ValueError(f"{message} has {len(fields)} fields, got {len(vals)} values")
     formats = _GNSS_FORMATS if kind in ("GPS", "GPE", "G2S", "G2E") else _FORMATS
-    integers = _integers(kind)
+    integers, hexes = _integers(kind), _integers(kind, hex=True)
     parts = []
     for k, ((name, unit), v) in enumerate(zip(fields, vals, strict=True)):
-        form = formats.get(name, _UNIT_FORMATS[unit])
+        form = "{:04X}" if k in hexes else formats.get(name, _UNIT_FORMATS[unit])  # A12
         parts.append(form.format(_unsigned(name, v) if k in integers else v))
     if serial_status is not None:
         status = _unsigned("serial_status", serial_status)
