@@ -20,6 +20,14 @@ enum { REJECTED_OFFSET, REJECTED_LENGTH, REJECTED_LINE, REJECTED_REASON, REJECTE
 extern const char *const qn_vn_tail_cells[TAIL_CELLS];
 extern const char *const qn_vn_rejected_cells[REJECTED_CELLS];
 
+/* The trailers of register 30 that some ASCII records carry are kept beside
+ * their group's rows, one side row per record that has any: the record's row
+ * index, then its status word and its count or time (NaN for the one it
+ * lacks). Most logs have none, and their rows stay as narrow as the values.
+ * The names of a side row's cells after the index: _ext.ASCII_TRAILERS. */
+#define ASCII_TRAILER_CELLS 2
+extern const char *const qn_vn_trailer_cells[ASCII_TRAILER_CELLS];
+
 /* Binary packets grouped by their header: one layout each, so every packet of
  * a layout holds the same fields at the same offsets, located once. A row:
  * each decodable field's values (integer fields as int64), then the tail. */
@@ -46,6 +54,7 @@ typedef struct {
     qn_vn_ascii_type type;
     int reg;
     rows rows;
+    rows trailers; /* side rows of 1 + ASCII_TRAILER_CELLS cells */
 } group;
 
 /* what a VnReader collects, event by event */
