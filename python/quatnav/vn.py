@@ -540,7 +540,7 @@ def _unsigned(name: str, v: Any) -> int:
 
 
 # printf formats of the columns, as the published sentences print them (the vectors of
-# docs/VECTORNAV_PROTOCOL.md section 2.1: A1 attitude, A2 quaternion, A8 magnetic and
+# docs/VECTORNAV_PROTOCOL.md section 2.2: A1 attitude, A2 quaternion, A8 magnetic and
 # rate, A3 acceleration, A12 and A14 INS, A16 GNSS, A17 delta theta); the columns no
 # published sentence shows fall back to their unit's format (our choice)
 _UNIT_FORMATS = {

@@ -5,7 +5,7 @@
  * The codes and what they mean are those VectorNav's Programming Library
  * lists for a sensor's errors (PL 1.2.0.0, include/vn/types.h, enumeration
  * SensorError; the VN-100/VN-200/VN-300 manuals' $VNERR replies carry them,
- * UM004 p.37), restated here in our words; docs/VECTORNAV_PROTOCOL.md §2.2
+ * UM004 p.37), restated here in our words; docs/VECTORNAV_PROTOCOL.md §2.1
  * has the table with the sources.
  */
 #include "vn_private.h"

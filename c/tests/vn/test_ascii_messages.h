@@ -89,7 +89,7 @@ static void test_ascii_messages(void)
                   "a header outside the table is unknown");
     }
 
-    /* published sentences (docs/VECTORNAV_PROTOCOL.md 2.1) */
+    /* published sentences (docs/VECTORNAV_PROTOCOL.md 2.2) */
     CHECK(parse("$VNRRG,58,333733.000159,1694,3,05,+32.95622080,-096.71415970,+00169.457,"
                 "-000.850,-000.580,-002.860,+005.573,+003.644,+009.760,+003.320,2.00E-08*0E",
                 0, &msg) == QN_VN_OK &&
