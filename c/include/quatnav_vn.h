@@ -1,8 +1,8 @@
 /*
  * quatnav_vn.h — the VectorNav serial protocol, for reading a sensor's output
  * into the attitude math: checksums, ASCII messages, the streaming framer,
- * and binary packets framed by length and CRC with the values of their
- * common and attitude fields, and written back.
+ * and binary packets framed by length and CRC with the values of every
+ * field of every group, and written back.
  *
  * Pure C99 like the rest of the core: no allocation, no global state, no I/O,
  * no locale (numbers are parsed here, not by strtod). The code is in
@@ -127,7 +127,7 @@ const char *qn_vn_error_meaning(int code);
  * belong to it. The state is a fixed buffer: no allocation, bounded memory. */
 
 #define QN_VN_MAX_ASCII 512  /* longest ASCII line accepted */
-#define QN_VN_BUFFER 1024    /* bytes held; > the longest record */
+#define QN_VN_BUFFER 2048    /* bytes held; > the longest record */
 
 typedef enum {
     QN_VN_EVENT_ASCII = 1, /* an accepted ASCII message: ascii */
@@ -179,7 +179,9 @@ int qn_vn_next(qn_vn_stream *s, qn_vn_event *ev);
  * truncated) until it returns 0. */
 void qn_vn_finish(qn_vn_stream *s);
 
-/* The groups of a binary packet, by bit of its group byte. */
+/* The groups of a binary packet, by bit of its first group byte; GNSS3 is
+ * bit 4 of the second group byte (present when bit 7 of the first is set; the
+ * SDK numbers it group 12). */
 enum {
     QN_VN_GROUP_COMMON = 0,
     QN_VN_GROUP_TIME,
@@ -187,62 +189,130 @@ enum {
     QN_VN_GROUP_GNSS1,
     QN_VN_GROUP_ATTITUDE,
     QN_VN_GROUP_INS,
-    QN_VN_GROUP_GNSS2
+    QN_VN_GROUP_GNSS2,
+    QN_VN_GROUP_GNSS3,
+    QN_VN_N_GROUPS
 };
 
-/* The header of a binary packet: the sync and group bytes and one 2-byte field
- * word per group the group byte selects (bits 0-6), i.e. the bytes that say its
- * layout; packets with the same header hold the same fields at the same offsets. */
+/* The header of a binary packet: the sync byte, the group byte(s) and the
+ * field word(s) of each group present (bit 15 of a word: an extension word
+ * follows), i.e. the bytes that say its layout; its length, or 0 if packet
+ * does not start a header of known groups. Packets with the same header hold
+ * the same fields; at the same offsets unless a variable-length field (GNSS
+ * SatInfo, RawMeas) is among them. */
 size_t qn_vn_binary_header_length(const unsigned char *packet);
 
-/* Where a field is in an accepted binary packet (packet[0] = 0xFA, n bytes):
- * a pointer to its little-endian bytes, with *size set, or NULL when the
- * packet does not hold it. E.g. the quaternion of the common group is
- * group QN_VN_GROUP_COMMON, field 4 (16 bytes: float x, y, z, w). */
+/* The name of a packet's layout, from its header: the groups present, in
+ * wire order, each with its field word(s) in hex, e.g. "time.0001+imu.000e",
+ * "gnss1.8000.0001" (an extension word after a dot); into out[0..cap) with a
+ * NUL, returning its length (0 if it does not fit or the header is not one
+ * of known groups). */
+size_t qn_vn_binary_kind(const unsigned char *packet, size_t n, char *out, size_t cap);
+
+/* Where the fields of an accepted binary packet (packet[0] = 0xFA, n bytes)
+ * are: for each, in wire order, its group, its field (16 x word + bit, so the
+ * extension word's bit 0 is field 16), its offset in the packet and its size
+ * in bytes. Fields whose size a source gives but no content are among them
+ * (not decoded). Returns how many were put in out[0..cap): 0 if the packet is
+ * not of a known layout or its length is not n. */
+typedef struct {
+    int group, bit;
+    size_t at, size;
+} qn_vn_located;
+#define QN_VN_MAX_LOCATED 128 /* > the fields a packet can select */
+size_t qn_vn_binary_locate(const unsigned char *packet, size_t n, qn_vn_located *out, size_t cap);
+
+/* Where a field is in an accepted binary packet: a pointer to its
+ * little-endian bytes, with *size set, or NULL when the packet does not hold
+ * it. E.g. the quaternion of the common group is group QN_VN_GROUP_COMMON,
+ * field 4 (16 bytes: float x, y, z, w). */
 const unsigned char *qn_vn_binary_field(const unsigned char *packet, size_t n, int group, int field,
                                         size_t *size);
 
-/* The fields decoded into values: every field of the common group, and the
- * attitude group's status, yaw/pitch/roll, quaternion, DCM, NED vectors and
- * uncertainty. Other fields of known size are skipped by it. */
-typedef enum { QN_VN_U16 = 1, QN_VN_U32, QN_VN_U64, QN_VN_F32, QN_VN_F64 } qn_vn_wire_type;
+/* The fields decoded into values: every field that a source names and lays
+ * out (docs/VECTORNAV_PROTOCOL.md §3), each value of a wire type. */
+typedef enum {
+    QN_VN_U16 = 1,
+    QN_VN_U32,
+    QN_VN_U64,
+    QN_VN_F32,
+    QN_VN_F64,
+    QN_VN_U8,
+    QN_VN_I8,
+    QN_VN_I16
+} qn_vn_wire_type;
+
+/* The entries of a variable-length field (GNSS SatInfo: one per satellite,
+ * RawMeas: one per measurement): count values of types[] each. The field's
+ * value number count_value is the number of entries that follow. */
+typedef struct {
+    int count;
+    const qn_vn_wire_type *types;
+    int count_value;
+    const char *name; /* "sat_info" */
+} qn_vn_entries_info;
 
 typedef struct {
     int group, bit;       /* where the field is selected in the header */
-    int count;            /* values in the field */
-    qn_vn_wire_type type; /* of each value, little-endian on the wire */
+    int count;            /* values in the field (of its fixed part) */
+    qn_vn_wire_type type; /* of each value, little-endian on the wire, unless types */
     const char *name;     /* for people: "common.quaternion" */
+    const qn_vn_wire_type *types;      /* per value, for a field of mixed types; else NULL */
+    const qn_vn_entries_info *entries; /* a variable-length field's entries; else NULL */
 } qn_vn_field_info;
 
-/* The table of decodable fields, *n of them. */
-const qn_vn_field_info *qn_vn_binary_fields(size_t *n);
+/* the type of value j of field f */
+static inline qn_vn_wire_type qn_vn_value_type(const qn_vn_field_info *f, int j)
+{
+    return f->types ? f->types[j] : f->type;
+}
 
-/* Field k of that table from an accepted binary packet into out[0..count):
- * 1 if the packet holds it, else 0. The DCM comes out row-major, C[i][j] at
- * out[3 i + j] (the wire sends it column by column); integer fields become
- * doubles, 64-bit times (ns) exact only below 2^53 ns (104 days; GPS time is
- * beyond): qn_vn_binary_decode_u64 reads the integer fields exactly (0 for
- * float fields). */
+/* The table of decodable fields, *n of them, and the index in it of field
+ * (group, bit), or -1. */
+const qn_vn_field_info *qn_vn_binary_fields(size_t *n);
+long qn_vn_binary_index(int group, int bit);
+
+/* A value: f for the float types, i for the integers (signed ones
+ * sign-extended; u64 as its bits). */
+typedef union {
+    double f;
+    long long i;
+} qn_vn_value;
+
+/* Field k of the table from its bytes (located once per layout with
+ * qn_vn_binary_locate or qn_vn_binary_field) into out[0..count): the DCM
+ * comes out row-major, C[i][j] at out[3 i + j] (the wire sends it column by
+ * column). For a variable-length field, qn_vn_binary_entries gives its number
+ * of entries (0 for other fields) and qn_vn_binary_entry entry i's values
+ * (i below that number; the field's bytes are in the packet by then). */
+void qn_vn_binary_values(size_t k, const unsigned char *field, qn_vn_value *out);
+size_t qn_vn_binary_entries(size_t k, const unsigned char *field);
+void qn_vn_binary_entry(size_t k, const unsigned char *field, size_t i, qn_vn_value *out);
+
+/* Field k from an accepted binary packet into out[0..count): 1 if the packet
+ * holds it, else 0; every value as a double (64-bit times in ns exact only
+ * below 2^53 ns, 104 days; GPS time is beyond): qn_vn_binary_decode_u64
+ * reads the values of a field of integers exactly (signed ones as two's
+ * complement; 0 for fields with a float). */
 int qn_vn_binary_decode(const unsigned char *packet, size_t n, size_t k, double *out);
 int qn_vn_binary_decode_u64(const unsigned char *packet, size_t n, size_t k,
                             unsigned long long *out);
 
-/* Field k (k < the table's size) from its bytes, as qn_vn_binary_decode and
- * qn_vn_binary_decode_u64 (which takes the integer fields: times, status
- * words, counts): for many packets of one layout, whose fields sit at the
- * same offsets, locate each field once with qn_vn_binary_field and decode
- * every packet from there. */
+/* The same from a field's bytes. */
 void qn_vn_binary_value(size_t k, const unsigned char *field, double *out);
 int qn_vn_binary_value_u64(size_t k, const unsigned char *field, unsigned long long *out);
 
 /* Writes the binary packet that holds the table's fields ks[0..m) (each at
- * most once, any order), as the sensor sends it: sync byte, group byte,
- * field words, payload in group and bit order, CRC. Each field takes its
- * values in ks order from floats[] (float fields: count values each, the DCM
- * row-major, rounded to nearest where the wire has float) or from integers[]
- * (the integer fields, one value each: times in ns, status words, counts).
- * Returns the packet's length, or 0 if it does not fit in out[0..cap), a
- * field repeats or is unknown, or an integer does not fit its field. */
+ * most once, any order), as the sensor sends it: sync byte, group byte(s),
+ * field word(s), payload in group and field order, CRC. Each field takes its
+ * values in ks order, the float ones from floats[] (the DCM row-major,
+ * rounded to nearest where the wire has float) and the integer ones from
+ * integers[] (times in ns, status words, counts; signed values as two's
+ * complement); after the fixed values of a variable-length field come its
+ * entries' values, as many entries as its count value says. Reserved bytes
+ * are written as 0. Returns the packet's length, or 0 if it does not fit in
+ * out[0..cap), a field repeats or is unknown, or an integer does not fit its
+ * value's type. */
 size_t qn_vn_binary_write(const size_t *ks, size_t m, const double *floats,
                           const unsigned long long *integers, unsigned char *out, size_t cap);
 

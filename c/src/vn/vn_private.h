@@ -109,20 +109,48 @@ qn_vn_status qn_vn_parse_line(const char *text, size_t n, size_t star, unsigned 
 
 /* ---- binary packets (binary_layout.c, binary_values.c) ---- */
 
-/* the size in bytes of each field (group, bit); 0 where unknown */
-extern const unsigned char qn_vn_field_size[7][15];
+/* fields per group: bits 0-14 of the first word, 16-30 of the extension word */
+#define QN_VN_MAX_BIT 31
 
-/* Walks the header of the binary packet p[0..held): returns its length (> 0)
- * when known, 0 when more bytes are needed to tell, -1 for an unknown layout,
- * -2 for a malformed header. When the packet holds field (group, bit), *pos is
- * set to that field's offset in it (else left alone). */
+/* the size in bytes of each field (group, bit); 0 where unknown, 255 for the
+ * variable-length fields (qn_vn_variable_of) */
+extern const unsigned char qn_vn_field_size[QN_VN_N_GROUPS][QN_VN_MAX_BIT];
+
+/* A variable-length field: bytes fixed, then count entries of entry bytes,
+ * count the byte at count_at of the field (at most max). */
+typedef struct {
+    int bit;
+    size_t fixed, count_at, entry;
+    unsigned max;
+} qn_vn_variable;
+
+/* the variable-length field (group, bit), or NULL */
+const qn_vn_variable *qn_vn_variable_of(int group, int bit);
+
+/* the groups of a header (bit g = group g present), each one's field words,
+ * and the header's length */
+typedef struct {
+    unsigned groups;
+    unsigned words[QN_VN_N_GROUPS][2];
+    int nwords[QN_VN_N_GROUPS];
+    size_t length;
+} qn_vn_header;
+
+/* Walks the binary packet p[0..held): returns its length (> 0) when known,
+ * 0 when more bytes are needed to tell, -1 for an unknown layout, -2 for a
+ * malformed header or entry count. Each field's place goes to out[0..cap)
+ * (unless out is NULL), their number to *nout. */
+long qn_vn_walk(const unsigned char *p, size_t held, qn_vn_located *out, size_t cap, size_t *nout);
+
+/* qn_vn_walk for the stream: when group >= 0 and the packet holds field
+ * (group, bit), *pos is set to that field's offset in it (else left alone). */
 long qn_vn_walk_header(const unsigned char *p, size_t held, int group, int bit, size_t *pos);
 
 /* the length of the table of decodable fields (qn_vn_binary_fields) */
-#define QN_VN_N_BINARY_FIELDS 24
+#define QN_VN_N_BINARY_FIELDS 113
 
 /* bytes of a value of each qn_vn_wire_type on the wire */
-extern const unsigned char qn_vn_wire_width[6];
+extern const unsigned char qn_vn_wire_width[9];
 
 /* The wire's floats are IEEE 754 binary32 and binary64, little-endian: the
  * bytes are assembled into an integer (so the host's byte order does not
@@ -136,7 +164,7 @@ extern const unsigned char qn_vn_wire_width[6];
 
 static inline int qn_vn_is_integer(qn_vn_wire_type type)
 {
-    return type == QN_VN_U16 || type == QN_VN_U32 || type == QN_VN_U64;
+    return type != QN_VN_F32 && type != QN_VN_F64;
 }
 
 #endif /* QUATNAV_VN_PRIVATE_H */
