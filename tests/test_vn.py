@@ -262,9 +262,10 @@ def test_corrupted_stream_keeps_every_untouched_record() -> None:
     offsets = np.cumsum([0] + [len(b) for b in records])[:-1]
     is_binary = np.arange(len(records)) % 3 == 2
     assert set(log.messages["QTN"]["offset"]) == set(offsets[np.array(intact) & ~is_binary])
-    assert set(log.messages["binary"]["offset"]) == set(offsets[np.array(intact) & is_binary])
+    packets = log.messages["common.0011"]  # time_startup (bit 0) and quaternion (bit 4)
+    assert set(packets["offset"]) == set(offsets[np.array(intact) & is_binary])
     np.testing.assert_array_equal(
-        log.messages["binary"]["time_startup"],
+        packets["time_startup"],
         10**7 * np.flatnonzero(np.array(intact) & is_binary),
     )
     assert sum(log.rejected["length"]) + sum(
@@ -278,8 +279,8 @@ def test_format_binary_round_trip() -> None:
     rng = np.random.default_rng(8)
     fields = {}
     for name, columns in vn.BINARY_FIELDS.items():
-        if name.startswith("attitude.") and name != "attitude.dcm":
-            continue  # one packet: the attitude group's columns would be prefixed
+        if not name.startswith("common.") and name != "attitude.dcm":
+            continue  # the other groups are written and read back in the last section
         if columns[0][1] == "ns":
             fields[name] = 2**60 + int(rng.integers(1 << 30))
         elif name in ("common.ins_status", "common.sync_in_count"):
@@ -290,7 +291,7 @@ def test_format_binary_round_trip() -> None:
     packet = vn.format_binary(fields)
     log = vn.read(packet)
     assert len(log.rejected) == 0
-    rec = log.messages["binary"][0]
+    rec = log.messages["common.7fff+attitude.0008"][0]
     for name, value in fields.items():
         got = [rec[c] for c, _ in vn.BINARY_FIELDS[name]]
         if name == "attitude.dcm":
@@ -305,7 +306,7 @@ def test_format_binary_round_trip() -> None:
     b2 = bytes.fromhex(
         "FA 01 09 00 70 05 00 03 0A 00 00 00 48 0E 2C 42 08 4C 37 C1 10 38 8B C2 D4 CB"
     )
-    r = vn.read(b2).messages["binary"][0]
+    r = vn.read(b2).messages["common.0009"][0]
     again = vn.format_binary(
         {
             "common.time_startup": r["time_startup"],
@@ -318,7 +319,7 @@ def test_format_binary_round_trip() -> None:
 def test_format_binary_rejects_bad_requests() -> None:
     with pytest.raises(ValueError, match="unknown binary field"):
         vn.format_binary({"common.nothing": 1})
-    with pytest.raises(ValueError, match="has 4 values"):
+    with pytest.raises(ValueError, match="takes 4 values"):
         vn.format_binary({"common.quaternion": [1, 2, 3]})
     with pytest.raises(ValueError, match="at least one field"):
         vn.format_binary({})
@@ -353,7 +354,7 @@ def test_binary_packets_are_decoded() -> None:
     corrupted = bytes([*b1[:6], b1[6] ^ 1, *b1[7:]])
     log = vn.read(ypr + b1 + corrupted + b2 + ypr)
     assert len(log.messages["YPR"]) == 2
-    first, second = log.messages["binary"], log.messages["binary_2"]
+    first, second = log.messages["common.0008"], log.messages["common.0009"]
     assert list(first["offset"]) == [len(ypr)]
     np.testing.assert_allclose(first["yaw"], [43.578686], rtol=1e-7)
     np.testing.assert_allclose(first["roll"], [-2.0249654e-3], rtol=1e-7)
@@ -373,7 +374,7 @@ def test_binary_dcm_is_row_major() -> None:
         "F3 04 35 3F 00 00 00 00 00 00 80 BF 00 00 00 00 00 00 80 3F 00 00 00 00 00 00 00 00 "
         "00 00 00 00 00 00 00 00 00 00 80 3F 84 53"
     )
-    rec = vn.read(att).messages["binary"][0]
+    rec = vn.read(att).messages["attitude.000e"][0]
     C = np.array([[rec[f"c{i}{j}"] for j in range(3)] for i in range(3)])
     q = np.array([rec["qx"], rec["qy"], rec["qz"], rec["qw"]])
     np.testing.assert_allclose(C, qn.quat_to_dcm(q), atol=1e-7)
@@ -420,7 +421,7 @@ def test_threads_give_exactly_the_single_thread_result(
         damaged[at] = int(rng.integers(256))
     binary = simulate.binary_recording(300, 100)
     nested = _nested_packets(30_001)  # 3.8 MB, cut inside packets
-    vectors = [name for name, cols in vn.BINARY_FIELDS.items() if len(cols) > 1]
+    vectors = [name for _, _, n, name, kinds, _ in _ext.BINARY_TABLE if n > 1 and "u" not in kinds]
     pairs = [(a, b) for i, a in enumerate(vectors) for b in vectors[i + 1 :]][:20]
     layouts = b"".join(  # 20 layouts: one parser keeps 16, reports the rest as unknown
         vn.format_binary(
@@ -508,16 +509,25 @@ def test_rejected_rows_are_the_stream_events() -> None:
 
 
 def test_binary_rows_follow_the_core_field_table() -> None:
+    """Every field of the table in one packet: a column per value, each with a unit."""
     table = _ext.BINARY_TABLE
-    assert list(vn.BINARY_FIELDS) == [name for _, _, _, name, _ in table]
-    values = {}
-    for _, _, count, name, is_integer in table:
-        assert len(vn.BINARY_FIELDS[name]) == (1 if is_integer else count)
-        values[name] = 7 if is_integer else np.full(count, 0.5)
+    assert list(vn.BINARY_FIELDS) == [name for _, _, _, name, _, _ in table]
+    values: dict[str, object] = {}
+    for _, _, count, name, kinds, entries in table:
+        assert len(vn.BINARY_FIELDS[name]) == count == len(kinds)
+        if entries is not None:
+            assert len(vn.BINARY_ENTRIES[entries[0]]) == len(entries[1])
+            values[name] = [[] if j == entries[2] else 1 for j in range(count)]
+        else:
+            values[name] = 7 if kinds == "u" else [1] * count
     log = vn.read(vn.format_binary(values))
-    row = log.messages["binary"]
+    (kind,) = (k for k in log.messages if "/" not in k)
+    assert sum(k.startswith(f"{kind}/") for k in log.messages) == 6  # SatInfo, RawMeas of 3
+    row = log.messages[kind]
     cells = sum(len(cols) for cols in vn.BINARY_FIELDS.values()) + len(_ext.ROW_TAIL)
     assert row.dtype.itemsize == 8 * cells and row.dtype.names[-2:] == _ext.ROW_TAIL
+    assert len(log.fields[kind]) == cells - len(_ext.ROW_TAIL)
+    assert len(set(row.dtype.names)) == cells  # collisions resolved
     assert len(log.rejected) == 0
 
 

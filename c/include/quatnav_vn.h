@@ -12,6 +12,8 @@
 #define QUATNAV_VN_H
 
 #include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -279,14 +281,62 @@ typedef union {
     long long i;
 } qn_vn_value;
 
-/* Field k of the table from its bytes (located once per layout with
- * qn_vn_binary_locate or qn_vn_binary_field) into out[0..count): the DCM
- * comes out row-major, C[i][j] at out[3 i + j] (the wire sends it column by
- * column). For a variable-length field, qn_vn_binary_entries gives its number
- * of entries (0 for other fields) and qn_vn_binary_entry entry i's values
- * (i below that number; the field's bytes are in the packet by then). */
+/* Where value j of a field (or of an entry) is, from the field's (entry's)
+ * first byte, and its type. */
+typedef struct {
+    size_t at;
+    qn_vn_wire_type type;
+} qn_vn_slot;
+
+/* The bytes of a value of type on the wire, and the value of type at p,
+ * from its little-endian bytes: IEEE 754 floats
+ * (binary32 widened to double), integers (signed ones sign-extended, u64 as
+ * its bits). */
+static inline int qn_vn_wire_bytes(qn_vn_wire_type type)
+{
+    static const unsigned char width[9] = {0, 2, 4, 8, 4, 8, 1, 1, 2};
+    return width[type];
+}
+
+static inline qn_vn_value qn_vn_wire_value(qn_vn_wire_type type, const unsigned char *p)
+{
+    unsigned long long bits = 0;
+    qn_vn_value v;
+    int i;
+    for (i = qn_vn_wire_bytes(type) - 1; i >= 0; i--)
+        bits = bits << 8 | p[i];
+    if (type == QN_VN_F32) {
+        const uint32_t u = (uint32_t)bits;
+        float f;
+        memcpy(&f, &u, sizeof f);
+        v.f = f;
+    } else if (type == QN_VN_F64) {
+        memcpy(&v.f, &bits, sizeof v.f);
+    } else if (type == QN_VN_I8 || type == QN_VN_I16) { /* two's complement */
+        const unsigned long long sign = 1ull << (8 * qn_vn_wire_bytes(type) - 1);
+        v.i = bits & sign ? (long long)(bits - sign) - (long long)sign : (long long)bits;
+    } else {
+        memcpy(&v.i, &bits, sizeof v.i);
+    }
+    return v;
+}
+
+/* The plan of field k of the table: for each of its values in the order they
+ * come out (the DCM row-major, C[i][j] at 3 i + j: the wire sends it column
+ * by column), its slot in the field; returns the count. The same for the
+ * values of an entry of a variable-length field (0 for other fields). For
+ * many packets of one layout, locate each field once (qn_vn_binary_locate)
+ * and read every packet's values from their slots. */
+int qn_vn_binary_plan(size_t k, qn_vn_slot *out);
+int qn_vn_binary_entry_plan(size_t k, qn_vn_slot *out);
+
+/* Field k of the table from its bytes into out[0..count), by its plan. For
+ * a variable-length field, qn_vn_binary_entries gives its number of entries
+ * (0 for other fields), qn_vn_binary_entry_at entry i's first byte and
+ * qn_vn_binary_entry its values (i below that number). */
 void qn_vn_binary_values(size_t k, const unsigned char *field, qn_vn_value *out);
 size_t qn_vn_binary_entries(size_t k, const unsigned char *field);
+const unsigned char *qn_vn_binary_entry_at(size_t k, const unsigned char *field, size_t i);
 void qn_vn_binary_entry(size_t k, const unsigned char *field, size_t i, qn_vn_value *out);
 
 /* Field k from an accepted binary packet into out[0..count): 1 if the packet

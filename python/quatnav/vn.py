@@ -23,6 +23,7 @@ from . import _ext
 from ._threads import get_num_threads
 
 __all__ = [
+    "BINARY_ENTRIES",
     "BINARY_FIELDS",
     "ERROR_CODES",
     "FIELDS",
@@ -74,8 +75,53 @@ _REGISTERS = {register: header for header, _, register in _ext.ASCII_MESSAGES if
 # column names and units of the decoded binary fields (the C core's table names them)
 _XYZ = ("_x", "_y", "_z")
 _NED = ("_n", "_e", "_d")
+_LLA = (("latitude", "deg"), ("longitude", "deg"), ("altitude", "m"))
+_UTC = (
+    ("utc_year", "1"),  # years from 2000 (SDK TimeUtc), signed
+    ("utc_month", "1"),
+    ("utc_day", "1"),
+    ("utc_hour", "h"),
+    ("utc_minute", "min"),
+    ("utc_second", "s"),
+    ("utc_ms", "ms"),
+)
+
+
+def _vector(name: str, unit: str, axes: tuple[str, ...] = _XYZ) -> tuple[tuple[str, str], ...]:
+    return tuple((f"{name}{a}", unit) for a in axes)
+
+
+def _gnss(group: str) -> dict[str, tuple[tuple[str, str], ...]]:
+    """The fields of a GNSS group (GNSS1, GNSS2 and GNSS3 have one layout): every column
+    prefixed with the group's name, so that a column means the same in every kind."""
+    fields: dict[str, tuple[tuple[str, str], ...]] = {
+        "time_utc": _UTC,
+        "tow": (("tow", "ns"),),
+        "week": (("week", "1"),),
+        "num_sats": (("num_sats", "1"),),
+        "fix": (("fix", "1"),),
+        "pos_lla": _LLA,
+        "pos_ecef": _vector("pos_ecef", "m"),
+        "vel_ned": _vector("vel", "m/s", _NED),
+        "vel_ecef": _vector("vel_ecef", "m/s"),
+        "pos_uncertainty": _vector("pos_u", "m", _NED),
+        "vel_uncertainty": (("vel_u", "m/s"),),
+        "time_uncertainty": (("time_u", ""),),  # SDK: a float, no unit; PL 1.2: u32 ns
+        "time_info": (("time_status", "1"), ("leap_seconds", "s")),
+        "dop": tuple((f"{d}dop", "1") for d in "gptvhne"),
+        "sat_info": (("sat_count", "1"),),
+        "raw_meas": (("raw_tow", "s"), ("raw_week", "1"), ("raw_count", "1")),
+        "status": (("status", "1"),),
+        "alt_msl": (("alt_msl", "m"),),
+    }
+    return {
+        f"{group}.{k}": tuple((f"{group}_{c}", u) for c, u in v) for k, v in fields.items()
+    }
+
+
 #: The columns and units of each decodable binary field, by its name in the C core's table
-#: (``"group.field"``): what `read` gives and `format_binary` takes.
+#: (``"group.field"``): what `read` gives and `format_binary` takes. Sources, wire types and
+#: the fields left undecoded: docs/VECTORNAV_PROTOCOL.md §3.
 BINARY_FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     "common.time_startup": (("time_startup", "ns"),),
     "common.time_gps": (("time_gps", "ns"),),
@@ -83,32 +129,97 @@ BINARY_FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     "common.yaw_pitch_roll": _YPR,
     "common.quaternion": _QUAT,
     "common.angular_rate": _GYRO,
-    "common.position": (("latitude", "deg"), ("longitude", "deg"), ("altitude", "m")),
-    "common.velocity": tuple((f"vel{a}", "m/s") for a in _NED),
+    "common.position": _LLA,
+    "common.velocity": _vector("vel", "m/s", _NED),
     "common.accel": _ACCEL,
-    "common.imu": tuple((f"uncomp_accel{a}", "m/s^2") for a in _XYZ)
-    + tuple((f"uncomp_rate{a}", "rad/s") for a in _XYZ),
+    "common.imu": _vector("uncomp_accel", "m/s^2") + _vector("uncomp_rate", "rad/s"),
     "common.mag_pres": (*_MAG, ("temperature", "degC"), ("pressure", "kPa")),
     "common.delta_theta": (
         ("delta_time", "s"),
-        *((f"dtheta{a}", "deg") for a in _XYZ),
-        *((f"dvel{a}", "m/s") for a in _XYZ),
+        *_vector("dtheta", "deg"),
+        *_vector("dvel", "m/s"),
     ),
     "common.ins_status": (("ins_status", "1"),),
     "common.sync_in_count": (("sync_in_count", "1"),),
     "common.time_gps_pps": (("time_gps_pps", "ns"),),
+    "time.time_startup": (("time_startup", "ns"),),
+    "time.time_gps": (("time_gps", "ns"),),
+    "time.gps_tow": (("gps_tow", "ns"),),
+    "time.gps_week": (("gps_week", "1"),),
+    "time.time_syncin": (("time_syncin", "ns"),),
+    "time.time_gps_pps": (("time_gps_pps", "ns"),),
+    "time.time_utc": _UTC,
+    "time.sync_in_count": (("sync_in_count", "1"),),
+    "time.sync_out_count": (("sync_out_count", "1"),),
+    "time.time_status": (("time_status", "1"),),
+    "imu.imu_status": (("imu_status", "1"),),
+    "imu.uncomp_mag": _vector("uncomp_mag", "Gauss"),
+    "imu.uncomp_accel": _vector("uncomp_accel", "m/s^2"),
+    "imu.uncomp_gyro": _vector("uncomp_rate", "rad/s"),
+    "imu.temperature": (("temperature", "degC"),),
+    "imu.pressure": (("pressure", "kPa"),),
+    "imu.delta_theta": (("delta_time", "s"), *_vector("dtheta", "deg")),
+    "imu.delta_vel": _vector("dvel", "m/s"),
+    "imu.mag": _MAG,
+    "imu.accel": _ACCEL,
+    "imu.angular_rate": _GYRO,
+    "imu.sens_sat": (("sens_sat", "1"),),
+    **_gnss("gnss1"),
     "attitude.vpe_status": (("vpe_status", "1"),),
     "attitude.yaw_pitch_roll": _YPR,
     "attitude.quaternion": _QUAT,
     "attitude.dcm": tuple((f"c{i}{j}", "1") for i in range(3) for j in range(3)),
-    "attitude.mag_ned": tuple((f"mag{a}", "Gauss") for a in _NED),
-    "attitude.accel_ned": tuple((f"accel{a}", "m/s^2") for a in _NED),
-    "attitude.linear_accel_body": tuple((f"lin_accel{a}", "m/s^2") for a in _XYZ),
-    "attitude.linear_accel_ned": tuple((f"lin_accel{a}", "m/s^2") for a in _NED),
+    "attitude.mag_ned": _vector("mag", "Gauss", _NED),
+    "attitude.accel_ned": _vector("accel", "m/s^2", _NED),
+    "attitude.linear_accel_body": _vector("lin_accel", "m/s^2"),
+    "attitude.linear_accel_ned": _vector("lin_accel", "m/s^2", _NED),
     "attitude.ypr_uncertainty": (("yaw_u", "deg"), ("pitch_u", "deg"), ("roll_u", "deg")),
+    "attitude.heave": (("heave", "m"), ("heave_rate", "m/s"), ("delayed_heave", "m")),
+    "attitude.att_uncertainty": (("att_u", "deg"),),
+    "ins.ins_status": (("ins_status", "1"),),
+    "ins.pos_lla": _LLA,
+    "ins.pos_ecef": _vector("pos_ecef", "m"),
+    "ins.vel_body": _vector("vel_body", "m/s"),
+    "ins.vel_ned": _vector("vel", "m/s", _NED),
+    "ins.vel_ecef": _vector("vel_ecef", "m/s"),
+    "ins.mag_ecef": _vector("mag_ecef", "Gauss"),
+    "ins.accel_ecef": _vector("accel_ecef", "m/s^2"),
+    "ins.linear_accel_ecef": _vector("lin_accel_ecef", "m/s^2"),
+    "ins.pos_uncertainty": (("pos_u", "m"),),
+    "ins.vel_uncertainty": (("vel_u", "m/s"),),
+    **_gnss("gnss2"),
+    **_gnss("gnss3"),
 }
 
-# the C core's table of decodable binary fields, (group, bit, count, name, is_integer),
+#: The columns and units of an entry of a variable-length GNSS field (a satellite of
+#: SatInfo, a measurement of RawMeas), by the entry's name in the C core's table; the
+#: SDK names them and gives their types but no units.
+BINARY_ENTRIES: dict[str, tuple[tuple[str, str], ...]] = {
+    "sat_info": (
+        ("sys", "1"),
+        ("sv_id", "1"),
+        ("flags", "1"),
+        ("cno", ""),
+        ("qi", "1"),
+        ("elevation", ""),
+        ("azimuth", ""),
+    ),
+    "raw_meas": (
+        ("sys", "1"),
+        ("sv_id", "1"),
+        ("band", "1"),
+        ("channel", "1"),
+        ("freq_num", "1"),
+        ("cno", ""),
+        ("flags", "1"),
+        ("pseudorange", ""),
+        ("carrier_phase", ""),
+        ("doppler", ""),
+    ),
+}
+
+# the C core's table of decodable binary fields, (group, bit, count, name, kinds, entries):
+# kinds "f", "s" or "u" per value (float, signed or unsigned integer), entries None or (name, kinds, the value that counts them);
 # and each name's index in it
 _BINARY_TABLE = _ext.BINARY_TABLE
 _BINARY_INDEX = {entry[3]: k for k, entry in enumerate(_BINARY_TABLE)}
@@ -144,12 +255,18 @@ class Log:
         `ERROR_CODES`); ``"RRG5"``, ``"WRG6"``, ... for the read and write
         replies of each register without a message of its own (``count``, the
         number of fields it printed, and ``value1``.. up to the largest count,
-        NaN past a record's count or where a field is no decimal number); and ``"binary"``,
-        ``"binary_2"``, ... for binary packets, one per packet layout, with the
-        decoded fields of the common and attitude groups (``yaw``, ``qx``..``qw``,
-        ``c00``..``c22`` of the DCM with ``v_body = C v_ref``, times in ns, status
-        words and counts as integers; an attitude field that repeats a common one
-        gets the prefix ``attitude_``). Each also has ``offset`` (byte offset of the record in the
+        NaN past a record's count or where a field is no decimal number); and for binary
+        packets one kind per layout, named by the header's content: the groups present in
+        wire order, each with its field word(s) in hex (``"common.0008"``,
+        ``"time.0001+imu.000e"``, ``"gnss1.8000.0001"`` with an extension word), holding
+        every decoded field (columns and units of `BINARY_FIELDS`: ``yaw``, ``qx``..``qw``,
+        ``c00``..``c22`` of the DCM with ``v_body = C v_ref``, times in ns, integers as
+        int64; every GNSS column prefixed ``gnss1_``, ``gnss2_`` or ``gnss3_``; a column
+        that an earlier field in wire order already has gets its group's prefix, e.g.
+        ``attitude_yaw`` beside the common group's ``yaw``). The entries of a
+        variable-length GNSS field have a kind of their own, ``"<layout>/gnss1_sat_info"``
+        or ``"<layout>/gnss1_raw_meas"``: one row per satellite or measurement
+        (`BINARY_ENTRIES`) with the ``offset`` and ``line`` of its packet. Each also has ``offset`` (byte offset of the record in the
         input) and ``line`` (its line number, from 1).
     fields : dict of str to tuple of (str, str)
         For each kind of `messages`, its columns but ``offset`` and ``line``, in order, each
@@ -320,26 +437,39 @@ def read(
         if name != "reason":
             rejected[name] = raw_rejected[name]
     rejected["reason"] = [REASONS.get(int(r), f"code {int(r)}") for r in raw_rejected["reason"]]
-    for i, (fields, rows) in enumerate(raw_binary):
-        kinds["binary" if i == 0 else f"binary_{i + 1}"] = _binary_rows(fields, rows)
+    for kind, fields, rows, entries in raw_binary:
+        kinds[kind] = _binary_rows(fields, rows)
+        for k, entry_rows in entries:
+            kinds[f"{kind}/{_BINARY_TABLE[k][3].replace('.', '_')}"] = _entry_rows(k, entry_rows)
     return Log(
         {k: a for k, (a, _) in kinds.items()}, {k: f for k, (_, f) in kinds.items()}, rejected, size
     )
 
 
 def _binary_rows(fields: list[int], rows: np.ndarray) -> _Kind:
-    """The rows of a binary layout holding the core's table fields ``fields``."""
-    table = _BINARY_TABLE
+    """The rows of a binary layout holding the core's table fields ``fields`` (in wire
+    order). A column that an earlier field of the layout has already taken gets the
+    prefix of its group (``attitude_yaw`` beside the common group's ``yaw``)."""
     columns: list[tuple[str, type]] = []
     units: list[tuple[str, str]] = []
     for k in fields:
-        name, is_integer = table[k][3], table[k][4]
-        for column, unit in BINARY_FIELDS[name]:
-            if any(column == c for c, _ in columns):  # yaw of both common and attitude
+        name, kinds = _BINARY_TABLE[k][3], _BINARY_TABLE[k][4]
+        for (column, unit), kind in zip(BINARY_FIELDS[name], kinds, strict=True):
+            if any(column == c for c, _ in columns):
                 column = f"{name.split('.')[0]}_{column}"
-            columns.append((column, np.int64 if is_integer else np.float64))
+            columns.append((column, np.float64 if kind == "f" else np.int64))
             units.append((column, unit))
     return rows.view(np.dtype(columns + _TAIL)), tuple(units)
+
+
+def _entry_rows(k: int, rows: np.ndarray) -> _Kind:
+    """The rows of the entries of the core's table field ``k``: one per entry."""
+    name, kinds, _ = _BINARY_TABLE[k][5]
+    columns = [
+        (column, np.float64 if kind == "f" else np.int64)
+        for (column, _), kind in zip(BINARY_ENTRIES[name], kinds, strict=True)
+    ]
+    return rows.view(np.dtype(columns + _TAIL)), BINARY_ENTRIES[name]
 
 
 def format_binary(fields: Mapping[str, Any]) -> bytes:
@@ -349,16 +479,19 @@ def format_binary(fields: Mapping[str, Any]) -> bytes:
     ----------
     fields : mapping of str to values
         Field name (a key of the C core's table: ``"common.time_startup"``,
-        ``"common.quaternion"``, ``"attitude.dcm"``, ...; see `BINARY_FIELDS`) to its
-        values in the units of `read`: times in ns, status words and counts as
-        unsigned integers (exact to 64 bits), the quaternion scalar last, the DCM as
-        a 3x3 matrix with ``v_body = C v_ref`` (sent column by column, as the sensor
-        does). Floats are rounded to float32 where the field is.
+        ``"time.time_utc"``, ``"attitude.dcm"``, ``"gnss1.sat_info"``, ...; see
+        `BINARY_FIELDS`) to its values in the units and order of `read`'s columns: a field
+        of one integer value (times in ns, status words, counts) takes an integer (exact to
+        64 bits), others a sequence, the quaternion scalar last, the DCM as a 3x3 matrix
+        with ``v_body = C v_ref`` (sent column by column, as the sensor does). In a
+        variable-length field (``gnssN.sat_info``, ``gnssN.raw_meas``) the list of its
+        entries (each a sequence of the `BINARY_ENTRIES` values) stands in place of its
+        count. Floats are rounded to float32 where the field is.
 
     Returns
     -------
     bytes
-        Sync byte 0xFA, group byte, field words, payload in group and field order,
+        Sync byte 0xFA, group byte(s), field word(s), payload in group and field order,
         CRC-16; `read` gives the values back.
 
     Examples
@@ -367,43 +500,66 @@ def format_binary(fields: Mapping[str, Any]) -> bytes:
     >>> packet = vn.format_binary({"common.yaw_pitch_roll": [43.578686, -2.0249654e-3, 1.5]})
     >>> packet[:4].hex(), len(packet)
     ('fa010800', 18)
-    >>> float(vn.read(packet).messages["binary"]["yaw"][0])
+    >>> float(vn.read(packet).messages["common.0008"]["yaw"][0])
     43.57868576049805
+    >>> sats = [(0, 5, 1, 41, 7, 30, 120), (6, 12, 1, 35, 5, -2, 310)]
+    >>> log = vn.read(vn.format_binary({"gnss1.sat_info": [sats]}))
+    >>> sorted(log.messages)
+    ['gnss1.4000', 'gnss1.4000/gnss1_sat_info']
+    >>> log.messages["gnss1.4000/gnss1_sat_info"]["elevation"].tolist()
+    [30, -2]
     """
-    table, index = _BINARY_TABLE, _BINARY_INDEX
     ks, floats, integers = [], [], []
     for name, v in fields.items():
-        if name not in index:
-            raise ValueError(f"unknown binary field {name!r}; one of {sorted(index)}")
-        count, is_integer = table[index[name]][2], table[index[name]][4]
-        if is_integer:
-            integers.append(_unsigned(name, v))
-        else:
-            flat = np.asarray(v, dtype=np.float64).ravel()
-            if flat.size != count:
-                raise ValueError(f"{name} has {count} values, got {flat.size}")
-            floats.append(flat)
-        ks.append(index[name])
+        if name not in _BINARY_INDEX:
+            raise ValueError(f"unknown binary field {name!r}; one of {sorted(_BINARY_INDEX)}")
+        k = _BINARY_INDEX[name]
+        _, _, count, _, kinds, entries = _BINARY_TABLE[k]
+        values = [v] if count == 1 and entries is None and kinds != "f" else _flat(name, v)
+        listed = []
+        if entries is not None:  # the entries stand in place of the count
+            listed = [np.ravel(np.asarray(e, dtype=object)).tolist() for e in values[entries[2]]]
+            values = [*values[: entries[2]], len(listed), *values[entries[2] + 1 :]]
+        if len(values) != count or any(len(e) != len(entries[1]) for e in listed):
+            raise ValueError(f"{name} takes {count} values ({BINARY_FIELDS[name]}), got {v!r}")
+        in_entries = ((x, c) for e in listed for x, c in zip(e, entries[1], strict=True))
+        for value, kind in [*zip(values, kinds, strict=True), *in_entries]:
+            if kind == "f":
+                floats.append(float(value))
+            else:
+                integers.append(_integer(name, value, kind == "s"))
+        ks.append(k)
     if not ks:
         raise ValueError("a packet needs at least one field")
-    try:
-        packed = np.array(integers, dtype=np.uint64)
-    except OverflowError as e:
-        raise ValueError(f"an integer field beyond 64 bits: {integers}") from e
-    return _ext.binary_packet(ks, np.concatenate([np.empty(0), *floats]), packed)
+    return _ext.binary_packet(
+        ks, np.array(floats, dtype=np.float64), np.array(integers, dtype=np.uint64)
+    )
 
 
-def _unsigned(name: str, v: Any) -> int:
-    """v as an unsigned integer, exactly (never through a double)."""
+def _flat(name: str, v: Any) -> list[Any]:
+    """The values of a field of several, as a list (a matrix row by row)."""
+    if isinstance(v, np.ndarray):
+        return v.ravel().tolist()
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"{name} takes a sequence of values, not {v!r}")
+    if v and isinstance(v[0], (list, tuple, np.ndarray)) and "dcm" in name:
+        return [x for row in v for x in row]
+    return list(v)
+
+
+def _integer(name: str, v: Any, signed: bool) -> int:
+    """v as an integer exactly (never through a double), as the wire's 64 bits (signed
+    values in two's complement); the C core checks that it fits its value's type."""
+    kind = "a signed" if signed else "an unsigned"
     try:
         i = operator.index(v)
     except TypeError:
         if not (isinstance(v, float) and v.is_integer()):
-            raise ValueError(f"{name} takes one unsigned integer, not {v!r}") from None
+            raise ValueError(f"{name} takes {kind} integer, not {v!r}") from None
         i = int(v)
-    if i < 0:
-        raise ValueError(f"{name} takes one unsigned integer, not {v!r}")
-    return i
+    if not (-(2**63) <= i < 2**63 if signed else 0 <= i < 2**64):
+        raise ValueError(f"{name} takes {kind} integer, not {v!r}")
+    return i % 2**64
 
 
 # printf formats of each unit, as VectorNav's firmware prints them
@@ -493,7 +649,7 @@ class Record(NamedTuple):
     """One event of a live stream: an accepted message or a rejected run of bytes."""
 
     kind: str  # "ascii", "binary" or "rejected"
-    name: str  # "YMR", "RRG15", "ERR", "WRG6", "binary"; a rejected run's reason (REASONS)
+    name: str  # "YMR", "RRG15", "ERR", "WRG6", "common.0008"; a rejected run's reason (REASONS)
     values: dict[str, Any]  # field -> value in the sensor's units (empty when rejected)
     offset: int  # byte offset in the stream
     line: int  # line number, from 1
@@ -520,7 +676,9 @@ def iter_messages(
     ------
     Record
         Every accepted message (values named as in `FIELDS`; binary packets decoded
-        as in `read`) and every rejected run of bytes, in stream order.
+        as in `read`, named by their layout, with the entries of a variable-length field
+        as a list of dicts under its name, e.g. ``"gnss1_sat_info"``) and every rejected
+        run of bytes, in stream order.
 
     Examples
     --------
@@ -554,8 +712,14 @@ def _record(event: tuple[Any, ...]) -> Record:
         return Record(kind, _kind(header, register), named, offset, line)
     if kind == "binary":
         _, packet, offset, line = event
-        rec = read(packet).messages["binary"][0]
-        fields = [f for f in rec.dtype.names if f not in ("offset", "line")]
-        return Record(kind, "binary", {f: rec[f].item() for f in fields}, offset, line, len(packet))
+        log = read(packet)
+        (name,) = (k for k in log.messages if "/" not in k)
+        rec = log.messages[name][0]
+        values: dict[str, Any] = {f: rec[f].item() for f, _ in log.fields[name]}
+        for sub, rows in log.messages.items():  # the entries of a variable-length field
+            if sub.startswith(f"{name}/"):
+                columns = [f for f, _ in log.fields[sub]]
+                values[sub[len(name) + 1 :]] = [{f: r[f].item() for f in columns} for r in rows]
+        return Record(kind, name, values, offset, line, len(packet))
     _, reason, offset, length, line = event
     return Record(kind, REASONS.get(reason, f"code {reason}"), {}, offset, line, length)

@@ -5,8 +5,6 @@
  */
 #include "vn_private.h"
 
-#include <stdint.h>
-#include <string.h>
 
 /* the value types of the fields whose values are not all of one type, and of
  * the entries of the variable-length fields (SDK MeasurementDatatypes.hpp:
@@ -123,64 +121,45 @@ long qn_vn_binary_index(int group, int bit)
     return -1;
 }
 
-static unsigned long long le_uint(const unsigned char *p, int bytes)
+/* the slots of values types[0..count) (or count of type), one after the other */
+static int slots_of(const qn_vn_wire_type *types, qn_vn_wire_type type, int count,
+                    qn_vn_slot *out)
 {
-    unsigned long long v = 0;
-    int i;
-    for (i = bytes - 1; i >= 0; i--)
-        v = v << 8 | p[i];
-    return v;
-}
-
-const unsigned char qn_vn_wire_width[9] = {0, 2, 4, 8, 4, 8, 1, 1, 2};
-
-/* the value of one wire type at p */
-static qn_vn_value wire_value(qn_vn_wire_type type, const unsigned char *p)
-{
-    const unsigned long long bits = le_uint(p, qn_vn_wire_width[type]);
-    qn_vn_value v;
-    if (type == QN_VN_F32) {
-        const uint32_t u = (uint32_t)bits;
-        float f;
-        memcpy(&f, &u, sizeof f);
-        v.f = f;
-    } else if (type == QN_VN_F64) {
-        const uint64_t u = bits;
-        memcpy(&v.f, &u, sizeof v.f);
-    } else if (type == QN_VN_I8 || type == QN_VN_I16) { /* two's complement */
-        const unsigned long long sign = 1ull << (8 * qn_vn_wire_width[type] - 1);
-        v.i = bits & sign ? (long long)(bits - sign) - (long long)sign : (long long)bits;
-    } else {
-        const uint64_t u = bits; /* u64 keeps its bits: times beyond 2^63 ns do not occur */
-        memcpy(&v.i, &u, sizeof v.i);
-    }
-    return v;
-}
-
-/* values[0..count) of the given types from p, on after each other */
-static void wire_values(const qn_vn_wire_type *types, qn_vn_wire_type type, int count,
-                        const unsigned char *p, qn_vn_value *out)
-{
+    size_t at = 0;
     int j;
     for (j = 0; j < count; j++) {
-        const qn_vn_wire_type t = types ? types[j] : type;
-        out[j] = wire_value(t, p);
-        p += qn_vn_wire_width[t];
+        out[j].type = types ? types[j] : type;
+        out[j].at = at;
+        at += (size_t)qn_vn_wire_bytes(out[j].type);
     }
+    return count;
+}
+
+int qn_vn_binary_plan(size_t k, qn_vn_slot *out)
+{
+    const qn_vn_field_info *f = &binary_fields[k];
+    qn_vn_slot wire[9];
+    int i;
+    if (f->count != 9)
+        return slots_of(f->types, f->type, f->count, out);
+    slots_of(f->types, f->type, 9, wire);
+    for (i = 0; i < 9; i++) /* the DCM arrives column by column */
+        out[i] = wire[3 * (i % 3) + i / 3];
+    return 9;
+}
+
+int qn_vn_binary_entry_plan(size_t k, qn_vn_slot *out)
+{
+    const qn_vn_entries_info *e = binary_fields[k].entries;
+    return e ? slots_of(e->types, QN_VN_U8, e->count, out) : 0;
 }
 
 void qn_vn_binary_values(size_t k, const unsigned char *field, qn_vn_value *out)
 {
-    const qn_vn_field_info *f = &binary_fields[k];
-    qn_vn_value v[9];
-    int i;
-    if (f->count != 9) {
-        wire_values(f->types, f->type, f->count, field, out);
-        return;
-    }
-    wire_values(f->types, f->type, f->count, field, v);
-    for (i = 0; i < 9; i++) /* the DCM arrives column by column */
-        out[i] = v[3 * (i % 3) + i / 3];
+    qn_vn_slot slots[9];
+    int j, n = qn_vn_binary_plan(k, slots);
+    for (j = 0; j < n; j++)
+        out[j] = qn_vn_wire_value(slots[j].type, field + slots[j].at);
 }
 
 size_t qn_vn_binary_entries(size_t k, const unsigned char *field)
@@ -191,12 +170,20 @@ size_t qn_vn_binary_entries(size_t k, const unsigned char *field)
     return field[qn_vn_variable_of(f->group, f->bit)->count_at];
 }
 
-void qn_vn_binary_entry(size_t k, const unsigned char *field, size_t i, qn_vn_value *out)
+const unsigned char *qn_vn_binary_entry_at(size_t k, const unsigned char *field, size_t i)
 {
     const qn_vn_field_info *f = &binary_fields[k];
     const qn_vn_variable *v = qn_vn_variable_of(f->group, f->bit);
-    wire_values(f->entries->types, QN_VN_U8, f->entries->count, field + v->fixed + i * v->entry,
-                out);
+    return field + v->fixed + i * v->entry;
+}
+
+void qn_vn_binary_entry(size_t k, const unsigned char *field, size_t i, qn_vn_value *out)
+{
+    qn_vn_slot slots[16];
+    const unsigned char *e = qn_vn_binary_entry_at(k, field, i);
+    int j, n = qn_vn_binary_entry_plan(k, slots);
+    for (j = 0; j < n; j++)
+        out[j] = qn_vn_wire_value(slots[j].type, e + slots[j].at);
 }
 
 void qn_vn_binary_value(size_t k, const unsigned char *field, double *out)

@@ -28,7 +28,7 @@ static unsigned long long to_bits(double v, qn_vn_wire_type type)
 /* whether v, given as a u64 (signed values as two's complement), fits type */
 static int fits(unsigned long long v, qn_vn_wire_type type)
 {
-    const int bits = 8 * qn_vn_wire_width[type];
+    const int bits = 8 * qn_vn_wire_bytes(type);
     if (type == QN_VN_U64)
         return 1;
     if (type == QN_VN_I8 || type == QN_VN_I16) { /* v + 2^(bits-1) below 2^bits */
@@ -48,7 +48,7 @@ static size_t put_values(const qn_vn_wire_type *types, qn_vn_wire_type type, int
     int j, byte;
     for (j = 0; j < count; j++) {
         const qn_vn_wire_type t = types ? types[j] : type;
-        const int width = qn_vn_wire_width[t];
+        const int width = qn_vn_wire_bytes(t);
         unsigned long long bits;
         if (qn_vn_is_integer(t)) {
             bits = integers[(*ni)++];
@@ -90,8 +90,12 @@ size_t qn_vn_binary_write(const size_t *ks, size_t m, const double *floats,
         in[ks[j]] = ni;
         for (v = 0; v < f->count; v++)
             qn_vn_is_integer(qn_vn_value_type(f, v)) ? ni++ : nf++;
-        if (f->entries) { /* the entries' values follow */
-            const unsigned long long count = integers[in[ks[j]] + (size_t)f->entries->count_value];
+        if (f->entries) { /* the entries' values follow, as many as the count value says */
+            size_t at = in[ks[j]];
+            unsigned long long count;
+            for (v = 0; v < f->entries->count_value; v++)
+                at += qn_vn_is_integer(qn_vn_value_type(f, v));
+            count = integers[at];
             if (count > qn_vn_variable_of(f->group, f->bit)->max)
                 return 0;
             for (v = 0; v < f->entries->count; v++)

@@ -149,9 +149,6 @@ long qn_vn_walk_header(const unsigned char *p, size_t held, int group, int bit, 
 /* the length of the table of decodable fields (qn_vn_binary_fields) */
 #define QN_VN_N_BINARY_FIELDS 113
 
-/* bytes of a value of each qn_vn_wire_type on the wire */
-extern const unsigned char qn_vn_wire_width[9];
-
 /* The wire's floats are IEEE 754 binary32 and binary64, little-endian: the
  * bytes are assembled into an integer (so the host's byte order does not
  * matter) and its bits copied into a float or double, which needs the host's

@@ -32,46 +32,113 @@ static int put_tail(rows *r, const qn_vn_event *ev)
     return rows_put(r, cells, TAIL_CELLS);
 }
 
+/* L planned from the first packet of its layout: where each value of each
+ * decodable field is (the fields of known size but unnamed content are
+ * located, not decoded) */
+static void plan_layout(layout *L, const qn_vn_event *ev, size_t h)
+{
+    size_t nf;
+    const qn_vn_field_info *fields = qn_vn_binary_fields(&nf);
+    qn_vn_located at[QN_VN_MAX_LOCATED];
+    const size_t n = qn_vn_binary_locate(ev->bytes, ev->length, at, QN_VN_MAX_LOCATED);
+    size_t j;
+    memcpy(L->header, ev->bytes, h);
+    L->header_len = h;
+    L->nfields = L->variable = L->nvariable = 0;
+    L->ncells = 0;
+    for (j = 0; j < n; j++) {
+        const long k = qn_vn_binary_index(at[j].group, at[j].bit);
+        qn_vn_slot slots[16];
+        int c, m;
+        L->base[j] = at[j].at;
+        if (k < 0)
+            continue;
+        L->fields[L->nfields++] = (int)k;
+        m = qn_vn_binary_plan((size_t)k, slots);
+        for (c = 0; c < m; c++) {
+            cell_plan *P = &L->plan[L->ncells++];
+            P->field = (unsigned short)j;
+            P->at = (unsigned short)slots[c].at;
+            P->type = slots[c].type;
+        }
+        if (fields[k].entries != NULL) {
+            L->variable = 1;
+            L->entries_of[L->nvariable] = (int)j;
+            L->entry_field[L->nvariable++] = (int)k;
+        }
+    }
+}
+
+/* the cells of a row of entries of the table's field k: its values, the tail */
+static size_t entry_cells(int k)
+{
+    qn_vn_slot slots[16];
+    return (size_t)qn_vn_binary_entry_plan((size_t)k, slots) + TAIL_CELLS;
+}
+
+/* the entries of L's variable-length field e of the packet p (fields at base) */
+static int add_entries(layout *L, int e, const unsigned char *p, const size_t *base,
+                       const qn_vn_event *ev)
+{
+    const size_t k = (size_t)L->entry_field[e];
+    const unsigned char *field = p + base[L->entries_of[e]];
+    const size_t count = qn_vn_binary_entries(k, field);
+    qn_vn_slot slots[16];
+    qn_vn_value v[16];
+    const int m = qn_vn_binary_entry_plan(k, slots);
+    size_t i;
+    int c;
+    for (i = 0; i < count; i++) {
+        const unsigned char *entry = qn_vn_binary_entry_at(k, field, i);
+        for (c = 0; c < m; c++)
+            v[c] = qn_vn_wire_value(slots[c].type, entry + slots[c].at);
+        if (!rows_put(&L->entries[e], v, (size_t)m) || !put_tail(&L->entries[e], ev))
+            return 0;
+    }
+    return 1;
+}
+
 static int add_binary(layout *layouts, size_t *nlayouts, const qn_vn_event *ev)
 {
-    const qn_vn_field_info *fields;
-    size_t nf, k, h = qn_vn_binary_header_length(ev->bytes), l, size;
-    double v[9];
-    int f;
-    fields = qn_vn_binary_fields(&nf);
+    const size_t h = qn_vn_binary_header_length(ev->bytes);
+    const unsigned char *p = ev->bytes;
+    size_t l, c, walked[QN_VN_MAX_LOCATED];
+    const size_t *base;
+    unsigned char *row;
+    layout *L;
+    int e;
     for (l = 0; l < *nlayouts; l++)
-        if (layouts[l].header_len == h && memcmp(layouts[l].header, ev->bytes, h) == 0)
+        if (layouts[l].header_len == h && memcmp(layouts[l].header, p, h) == 0)
             break;
     if (l == *nlayouts) {
-        layout *L = &layouts[l];
         if (l == N_LAYOUTS)
             return 2; /* more layouts than kept: reported as unknown */
-        memcpy(L->header, ev->bytes, h);
-        L->header_len = h;
-        for (k = 0; k < nf && L->nfields < MAX_FIELDS; k++) {
-            const unsigned char *p =
-                qn_vn_binary_field(ev->bytes, ev->length, fields[k].group, fields[k].bit, &size);
-            if (p != NULL) {
-                L->at[L->nfields] = (size_t)(p - ev->bytes);
-                L->fields[L->nfields++] = (int)k;
-            }
-        }
+        plan_layout(&layouts[l], ev, h);
         ++*nlayouts;
     }
-    for (f = 0; f < layouts[l].nfields; f++) {
-        k = (size_t)layouts[l].fields[f];
-        const unsigned char *at = ev->bytes + layouts[l].at[f];
-        unsigned long long u;
-        if (qn_vn_binary_value_u64(k, at, &u)) { /* integers exactly, not through a double */
-            if (!rows_put_int(&layouts[l].rows, (long long)u))
-                return 0;
-        } else {
-            qn_vn_binary_value(k, at, v);
-            if (!rows_put(&layouts[l].rows, v, (size_t)fields[k].count))
-                return 0;
-        }
+    L = &layouts[l];
+    base = L->base;
+    if (L->variable) { /* the fields after a variable-length one move from packet to packet */
+        qn_vn_located at[QN_VN_MAX_LOCATED];
+        const size_t n = qn_vn_binary_locate(p, ev->length, at, QN_VN_MAX_LOCATED);
+        size_t j;
+        for (j = 0; j < n; j++)
+            walked[j] = at[j].at;
+        base = walked;
     }
-    return put_tail(&layouts[l].rows, ev);
+    if (!rows_room(&L->rows, 8 * L->ncells))
+        return 0;
+    row = L->rows.p + L->rows.n;
+    for (c = 0; c < L->ncells; c++) {
+        const cell_plan *P = &L->plan[c];
+        const qn_vn_value v = qn_vn_wire_value(P->type, p + base[P->field] + P->at);
+        memcpy(row + 8 * c, &v, 8);
+    }
+    L->rows.n += 8 * L->ncells;
+    for (e = 0; e < L->nvariable; e++)
+        if (!add_entries(L, e, p, base, ev))
+            return 0;
+    return put_tail(&L->rows, ev);
 }
 
 int open_stream(qn_vn_stream **st, int allow_no_checksum)
@@ -165,8 +232,12 @@ void free_collected(collected *c)
     size_t g;
     for (g = 0; g < N_KINDS; g++)
         rows_free(&c->groups[g].rows);
-    for (g = 0; g < N_LAYOUTS; g++)
+    for (g = 0; g < N_LAYOUTS; g++) {
+        int e;
         rows_free(&c->layouts[g].rows);
+        for (e = 0; e < MAX_VARIABLE; e++)
+            rows_free(&c->layouts[g].entries[e]);
+    }
     rows_free(&c->rejected);
     PyMem_RawFree(c);
 }
@@ -185,16 +256,28 @@ PyObject *collected_dict(collected *c)
     }
     for (g = 0; bins != NULL && g < c->nlayouts; g++) {
         layout *L = &c->layouts[g];
-        PyObject *head = PyList_New(L->nfields), *a = rows_take(&L->rows), *item = NULL;
+        char kind[128];
+        PyObject *head = PyList_New(L->nfields), *a = rows_take(&L->rows);
+        PyObject *entries = PyList_New(L->nvariable), *item = NULL;
         int f;
+        qn_vn_binary_kind(L->header, L->header_len, kind, sizeof kind);
         for (f = 0; head != NULL && f < L->nfields; f++)
             PyList_SET_ITEM(head, f, PyLong_FromLong(L->fields[f]));
-        if (head != NULL && a != NULL)
-            item = PyTuple_Pack(2, head, a);
+        for (f = 0; entries != NULL && f < L->nvariable; f++) {
+            PyObject *e = rows_take(&L->entries[f]);
+            PyObject *pair = e == NULL ? NULL : Py_BuildValue("(iN)", L->entry_field[f], e);
+            if (pair == NULL)
+                Py_CLEAR(entries);
+            else
+                PyList_SET_ITEM(entries, f, pair);
+        }
+        if (head != NULL && a != NULL && entries != NULL)
+            item = Py_BuildValue("(sOOO)", kind, head, a, entries);
         if (item == NULL || PyList_Append(bins, item) < 0)
             Py_CLEAR(bins);
         Py_XDECREF(head);
         Py_XDECREF(a);
+        Py_XDECREF(entries);
         Py_XDECREF(item);
     }
     rej = rows_take(&c->rejected);
@@ -222,19 +305,6 @@ static int append_rows(rows *into, const rows *from, size_t k, size_t line, long
         memcpy(cell, &v, 8);
     }
     return 1;
-}
-
-/* cells of a layout's row: each field's values (one for an integer field), the tail */
-static size_t layout_cells(const layout *L)
-{
-    size_t nf, cells = TAIL_CELLS;
-    const qn_vn_field_info *fields = qn_vn_binary_fields(&nf);
-    int f;
-    for (f = 0; f < L->nfields; f++) {
-        const qn_vn_field_info *fi = &fields[L->fields[f]];
-        cells += fi->type == QN_VN_F32 || fi->type == QN_VN_F64 ? (size_t)fi->count : 1;
-    }
-    return cells;
 }
 
 static layout *find_layout(collected *c, const layout *like)
@@ -269,14 +339,22 @@ int merge(collected *into, collected *from, long long delta)
     }
     for (l = 0; l < from->nlayouts; l++) {
         layout *L = &from->layouts[l], *M = find_layout(into, L);
-        const size_t cells = layout_cells(L);
+        const size_t cells = L->ncells + TAIL_CELLS;
+        int e;
         if (M == NULL) {
             M = &into->layouts[into->nlayouts++];
             memcpy(M, L, sizeof *M);
             memset(&M->rows, 0, sizeof M->rows);
+            memset(M->entries, 0, sizeof M->entries);
         }
-        if (!append_rows(&M->rows, &L->rows, cells, cells - TAIL_CELLS + TAIL_LINE, delta))
+        if (!append_rows(&M->rows, &L->rows, cells, L->ncells + TAIL_LINE, delta))
             return 0;
+        for (e = 0; e < L->nvariable; e++) {
+            const size_t ec = entry_cells(L->entry_field[e]);
+            if (!append_rows(&M->entries[e], &L->entries[e], ec, ec - TAIL_CELLS + TAIL_LINE,
+                             delta))
+                return 0;
+        }
     }
     return append_rows(&into->rejected, &from->rejected, REJECTED_CELLS, REJECTED_LINE, delta);
 }
@@ -287,9 +365,12 @@ void empty_collected(collected *c)
     for (g = 0; g < N_KINDS; g++)
         c->groups[g].rows.n = 0;
     for (g = 0; g < N_LAYOUTS; g++) {
+        int e;
         c->layouts[g].rows.n = 0;
+        for (e = 0; e < MAX_VARIABLE; e++)
+            c->layouts[g].entries[e].n = 0;
         c->layouts[g].header_len = 0;
-        c->layouts[g].nfields = 0;
+        c->layouts[g].nfields = c->layouts[g].nvariable = 0;
     }
     c->rejected.n = 0;
     c->ngroups = c->nlayouts = 0;

@@ -20,18 +20,34 @@ enum { REJECTED_OFFSET, REJECTED_LENGTH, REJECTED_LINE, REJECTED_REASON, REJECTE
 extern const char *const qn_vn_tail_cells[TAIL_CELLS];
 extern const char *const qn_vn_rejected_cells[REJECTED_CELLS];
 
-/* Binary packets grouped by their header: one layout each, so every packet of
- * a layout holds the same fields at the same offsets, located once. A row:
- * each decodable field's values (integer fields as int64), then the tail. */
+/* Binary packets grouped by their header: one layout each, its values
+ * located once as a plan of cells, each cell a value at an offset from the
+ * start of one of the packet's fields. The fields sit at the same offsets in
+ * every packet of a layout unless a variable-length GNSS field is among them
+ * (variable): then they are located per packet. A row: each decodable
+ * field's values (integers as int64), then the tail. A variable-length
+ * field's entries go to rows of their own, one per entry: its values, then
+ * the packet's tail. */
 #define N_LAYOUTS 16
-#define MAX_HEADER 16 /* sync, group byte and a field word for each of 7 groups */
-#define MAX_FIELDS 32
+#define MAX_HEADER 40 /* sync, two group bytes and two field words for each of 8 groups */
+#define MAX_CELLS 512 /* > the values of all fields of a packet */
+#define MAX_VARIABLE 6 /* SatInfo and RawMeas of 3 GNSS groups */
+typedef struct {
+    unsigned short field; /* the located field (index among the packet's fields) */
+    unsigned short at;    /* offset from that field's first byte */
+    qn_vn_wire_type type;
+} cell_plan;
 typedef struct {
     unsigned char header[MAX_HEADER];
     size_t header_len;
-    int fields[MAX_FIELDS], nfields; /* indices into the core's table of decodable fields */
-    size_t at[MAX_FIELDS];           /* their offsets in the packet */
-    rows rows;
+    int fields[QN_VN_MAX_LOCATED], nfields; /* decodable fields: indices into the core's table */
+    size_t base[QN_VN_MAX_LOCATED];         /* each located field's offset (fixed layouts) */
+    int variable;
+    cell_plan plan[MAX_CELLS];
+    size_t ncells; /* values of a row */
+    int entries_of[MAX_VARIABLE], nvariable; /* located index of each variable-length field */
+    int entry_field[MAX_VARIABLE];           /* its index into the core's table */
+    rows rows, entries[MAX_VARIABLE];
 } layout;
 
 /* one group of ASCII records: the async messages by type, register reads by
@@ -83,7 +99,7 @@ void free_collected(collected *c);
 int mergeable(collected *into, collected *from);
 int merge(collected *into, collected *from, long long delta);
 
-/* {(header, register): rows, "binary": [(field indices, rows)] one per layout,
- * "rejected": rows}; the rows move into the arrays (needs the GIL) */
+/* {(header, register): rows, "binary": [(kind, field indices, rows,
+ * [(field index, entry rows)])] one per layout, "rejected": rows}; the rows move into the arrays (needs the GIL) */
 PyObject *collected_dict(collected *c);
 #endif

@@ -31,11 +31,28 @@ static PyObject *message_item(const void *table, size_t k)
     return Py_BuildValue("(sii)", m->header, m->fields, m->reg);
 }
 
+/* for each of the n slots, 'f' (a float value), 's' (a signed integer) or 'u' */
+static void kinds_of(const qn_vn_slot *slots, int n, char *out)
+{
+    int j;
+    for (j = 0; j < n; j++) {
+        const qn_vn_wire_type t = slots[j].type;
+        out[j] = t == QN_VN_F32 || t == QN_VN_F64 ? 'f' : t == QN_VN_I8 || t == QN_VN_I16 ? 's' : 'u';
+    }
+    out[n] = '\0';
+}
+
 static PyObject *field_item(const void *table, size_t k)
 {
     const qn_vn_field_info *f = (const qn_vn_field_info *)table + k;
-    return Py_BuildValue("(iiisi)", f->group, f->bit, f->count, f->name,
-                         f->type != QN_VN_F32 && f->type != QN_VN_F64);
+    qn_vn_slot slots[16];
+    char kinds[17], entry_kinds[17];
+    kinds_of(slots, qn_vn_binary_plan(k, slots), kinds);
+    if (f->entries == NULL)
+        return Py_BuildValue("(iiissO)", f->group, f->bit, f->count, f->name, kinds, Py_None);
+    kinds_of(slots, qn_vn_binary_entry_plan(k, slots), entry_kinds);
+    return Py_BuildValue("(iiiss(ssi))", f->group, f->bit, f->count, f->name, kinds,
+                         f->entries->name, entry_kinds, f->entries->count_value);
 }
 
 static PyObject *code_name_item(const void *table, size_t k)
@@ -51,7 +68,9 @@ static PyObject *name_item(const void *table, size_t k)
 
 /* The module constants, tuples of:
  *   ASCII_MESSAGES  (header, number of values, register or 0)
- *   BINARY_TABLE    (group, bit, count, name, is_integer) of each decodable field
+ *   BINARY_TABLE    (group, bit, count, name, kinds, entries) of each decodable field:
+ *                   kinds "f", "s" or "u" per value (float, signed or unsigned integer), entries None or
+ *                   (name, kinds of an entry's values, which value counts the entries)
  *   REASONS         (code, name) of each rejection reason
  *   ERROR_CODES     (code, meaning) of each error a sensor reports in $VNERR
  *   MAX_FIELDS      the fields a register response's row holds

@@ -8,6 +8,8 @@
 #include "module.h"
 #include "quatnav_vn.h"
 
+#include <string.h>
+
 /* checksum8(data) and crc16(data) of the core, for writers of VectorNav messages */
 static PyObject *checksum8_of(PyObject *self, const unsigned char *data, size_t n)
 {
@@ -31,16 +33,49 @@ static PyObject *crc16(PyObject *self, PyObject *args)
     return qn_py_on_bytes(self, args, crc16_of);
 }
 
+/* the values of field f (and of its entries) in floats and integers; 0 when
+ * the integers given, from *ni on, end before its count of entries */
+static int count_values(const qn_vn_field_info *f, const Py_buffer *ints, size_t *nfloat,
+                        size_t *ni)
+{
+    const size_t first = *ni;
+    int v;
+    for (v = 0; v < f->count; v++)
+        qn_vn_value_type(f, v) == QN_VN_F32 || qn_vn_value_type(f, v) == QN_VN_F64 ? ++*nfloat
+                                                                                    : ++*ni;
+    if (f->entries != NULL) {
+        size_t at = first;
+        unsigned long long count;
+        for (v = 0; v < f->entries->count_value; v++)
+            at += qn_vn_value_type(f, v) != QN_VN_F32 && qn_vn_value_type(f, v) != QN_VN_F64;
+        if ((at + 1) * sizeof count > (size_t)ints->len)
+            return 0;
+        memcpy(&count, (const unsigned char *)ints->buf + at * sizeof count, sizeof count);
+        if (count > 255)
+            return 0;
+        for (v = 0; v < f->entries->count; v++) {
+            const qn_vn_wire_type t = f->entries->types[v];
+            if (t == QN_VN_F32 || t == QN_VN_F64)
+                *nfloat += (size_t)count;
+            else
+                *ni += (size_t)count;
+        }
+    }
+    return 1;
+}
+
 /* binary_packet(fields, floats, integers): the packet of the table's fields
- * (indices) with their values (float64 and uint64 buffers, field after field),
- * as qn_vn_binary_write */
+ * (indices) with their values (float64 and uint64 buffers, field after field,
+ * signed integers as two's complement, a variable-length field's entries
+ * after its values), as qn_vn_binary_write */
 static PyObject *binary_packet(PyObject *self, PyObject *args)
 {
     PyObject *seq, *fast = NULL, *r = NULL;
     Py_buffer floats, ints;
-    size_t ks[64], m, j, len = 0, nf, nfloat = 0, nint = 0;
+    size_t ks[QN_VN_MAX_LOCATED], m, j, len = 0, nf, nfloat = 0, nint = 0;
     const qn_vn_field_info *table = qn_vn_binary_fields(&nf);
-    unsigned char out[1024];
+    unsigned char out[QN_VN_BUFFER];
+    int counted = 1;
     (void)self;
     if (!PyArg_ParseTuple(args, "Oy*y*", &seq, &floats, &ints))
         return NULL;
@@ -60,18 +95,16 @@ static PyObject *binary_packet(PyObject *self, PyObject *args)
             goto done;
         }
         ks[j] = (size_t)k;
-        if (table[k].type == QN_VN_F32 || table[k].type == QN_VN_F64)
-            nfloat += (size_t)table[k].count;
-        else
-            nint++;
+        counted = counted && count_values(&table[k], &ints, &nfloat, &nint);
     }
     /* the core reads that many values of each: exactly what was given */
-    if ((size_t)floats.len == nfloat * sizeof(double) &&
+    if (counted && (size_t)floats.len == nfloat * sizeof(double) &&
         (size_t)ints.len == nint * sizeof(unsigned long long))
         len = qn_vn_binary_write(ks, m, floats.buf, ints.buf, out, sizeof out);
     if (len == 0)
         PyErr_SetString(PyExc_ValueError, "no such packet: a field repeated, the wrong number "
-                                          "of values, or an integer too large for its field");
+                                          "of values, an integer out of its field's range, "
+                                          "or longer than a packet can be");
     else
         r = PyBytes_FromStringAndSize((const char *)out, (Py_ssize_t)len);
 done:
