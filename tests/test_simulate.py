@@ -44,8 +44,8 @@ def test_binary_recording_is_the_same_motion() -> None:
     """Binary packets carry the attitude and rates as float32, times in ns exactly."""
     t, q, omega = simulate.trajectory(10, 50)
     log = vn.read(simulate.binary_recording(10, 50, seed=3))
-    assert len(log.rejected) == 0 and list(log.messages) == ["binary"]
-    rec = log.messages["binary"]
+    assert len(log.rejected) == 0 and list(log.messages) == ["common.0531"]
+    rec = log.messages["common.0531"]  # time, quaternion, rate, accel, mag_pres
     sent = np.column_stack([rec[f] for f in ("qx", "qy", "qz", "qw")])
     assert np.max(qn.angle_between(sent, q)) < 1e-6  # float32
     np.testing.assert_array_equal(rec["time_startup"] - rec["time_startup"][0], np.round(t * 1e9))

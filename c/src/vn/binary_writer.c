@@ -45,7 +45,7 @@ static size_t put_values(const qn_vn_wire_type *types, qn_vn_wire_type type, int
                          size_t *ni, const int *order, unsigned char *out)
 {
     size_t n = 0;
-    int j, byte;
+    int j, byte, fi = 0; /* fi: the float values so far */
     for (j = 0; j < count; j++) {
         const qn_vn_wire_type t = types ? types[j] : type;
         const int width = qn_vn_wire_bytes(t);
@@ -55,14 +55,13 @@ static size_t put_values(const qn_vn_wire_type *types, qn_vn_wire_type type, int
             if (!fits(bits, t))
                 return 0;
         } else {
-            bits = to_bits(floats[*nf + (size_t)(order ? order[j] : j)], t);
+            bits = to_bits(floats[*nf + (size_t)(order ? order[fi] : fi)], t);
+            fi++;
         }
         for (byte = 0; byte < width; byte++)
             out[n++] = (unsigned char)(bits >> (8 * byte) & 0xFFu);
     }
-    for (j = 0; j < count; j++)
-        if (!qn_vn_is_integer(types ? types[j] : type))
-            ++*nf;
+    *nf += (size_t)fi;
     return n;
 }
 

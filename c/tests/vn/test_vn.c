@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "test_binary.h"
 
 static qn_vn_status parse(const char *s, unsigned flags, qn_vn_ascii *m)
 {
@@ -758,6 +759,7 @@ int main(int argc, char **argv)
     test_replies();
     test_tables();
     test_binary();
+    test_binary_groups();
     test_corruption();
     test_framing();
     if (argc > 1) {
