@@ -19,33 +19,98 @@
 
 static qn_vn_stream st;
 
-/* A packet whose fields are all in the core's table comes back from the writer
- * as it was (NaNs aside: a signalling NaN may come back quiet). */
+/* The values of one field (or entry) of the given slots at p, into floats[]
+ * and ints[]; 0 if a float is a NaN (a signalling NaN may come back quiet). */
+static int take_values(const qn_vn_slot *slots, int m, const unsigned char *p, double *floats,
+                       size_t *nfloat, unsigned long long *ints, size_t *nint)
+{
+    int j;
+    for (j = 0; j < m; j++) {
+        const qn_vn_value v = qn_vn_wire_value(slots[j].type, p + slots[j].at);
+        if (slots[j].type == QN_VN_F32 || slots[j].type == QN_VN_F64) {
+            if (v.f != v.f)
+                return 0;
+            floats[(*nfloat)++] = v.f;
+        } else {
+            ints[(*nint)++] = (unsigned long long)v.i;
+        }
+    }
+    return 1;
+}
+
+/* the bytes of a field (or entry) the slots do not cover: reserved */
+static size_t slots_end(const qn_vn_slot *slots, int m)
+{
+    size_t end = 0;
+    int j;
+    for (j = 0; j < m; j++)
+        if (slots[j].at + (size_t)qn_vn_wire_bytes(slots[j].type) > end)
+            end = slots[j].at + (size_t)qn_vn_wire_bytes(slots[j].type);
+    return end;
+}
+
+/* The fields of an accepted packet tile it from the header to the CRC, and a
+ * variable-length field's size is its fixed part and its entries. */
+static void check_located(const unsigned char *packet, size_t n)
+{
+    qn_vn_located at[QN_VN_MAX_LOCATED];
+    const size_t m = qn_vn_binary_locate(packet, n, at, QN_VN_MAX_LOCATED);
+    size_t k, end = qn_vn_binary_header_length(packet);
+    if (m == 0 || end == 0)
+        abort();
+    for (k = 0; k < m; k++) {
+        const long f = qn_vn_binary_index(at[k].group, at[k].bit);
+        qn_vn_slot slots[16];
+        if (at[k].at != end)
+            abort();
+        end += at[k].size;
+        if (f >= 0 && qn_vn_binary_entry_plan((size_t)f, slots) > 0) {
+            const size_t entries = qn_vn_binary_entries((size_t)f, packet + at[k].at);
+            const size_t one = slots_end(slots, qn_vn_binary_entry_plan((size_t)f, slots));
+            if (entries > 0 && qn_vn_binary_entry_at((size_t)f, packet + at[k].at, entries - 1) +
+                                       one != packet + at[k].at + at[k].size)
+                abort();
+        }
+    }
+    if (end + 2 != n)
+        abort();
+}
+
+/* A packet whose fields are all in the core's table (and whose reserved bytes
+ * are 0) comes back from the writer as it was, entries and all. */
 static void rewrite(const unsigned char *packet, size_t n)
 {
-    size_t nf, k, m = 0, nfloat = 0, nint = 0, size;
-    const qn_vn_field_info *table = qn_vn_binary_fields(&nf);
-    size_t ks[64];
-    double floats[256];
-    unsigned long long ints[64];
-    unsigned char out[1024];
-    for (k = 0; k < nf; k++) {
-        const unsigned char *f = qn_vn_binary_field(packet, n, table[k].group, table[k].bit, &size);
-        int i;
-        if (f == 0)
-            continue;
-        ks[m++] = k;
-        if (qn_vn_binary_value_u64(k, f, &ints[nint])) {
-            nint++;
-            continue;
-        }
-        qn_vn_binary_value(k, f, floats + nfloat);
-        for (i = 0; i < table[k].count; i++)
-            if (floats[nfloat + (size_t)i] != floats[nfloat + (size_t)i])
+    qn_vn_located at[QN_VN_MAX_LOCATED];
+    const size_t m = qn_vn_binary_locate(packet, n, at, QN_VN_MAX_LOCATED);
+    size_t ks[QN_VN_MAX_LOCATED], k, nfloat = 0, nint = 0, e;
+    static double floats[4096];
+    static unsigned long long ints[4096];
+    static unsigned char out[QN_VN_BUFFER];
+    for (k = 0; k < m; k++) {
+        const long f = qn_vn_binary_index(at[k].group, at[k].bit);
+        const unsigned char *p = packet + at[k].at;
+        qn_vn_slot slots[16];
+        int nslots;
+        size_t b, fixed = at[k].size;
+        if (f < 0)
+            return; /* a field located but not decoded */
+        ks[k] = (size_t)f;
+        nslots = qn_vn_binary_plan(ks[k], slots);
+        if (!take_values(slots, nslots, p, floats, &nfloat, ints, &nint))
+            return;
+        nslots = qn_vn_binary_entry_plan(ks[k], slots);
+        for (e = 0; nslots > 0 && e < qn_vn_binary_entries(ks[k], p); e++)
+            if (!take_values(slots, nslots, qn_vn_binary_entry_at(ks[k], p, e), floats, &nfloat,
+                             ints, &nint))
                 return;
-        nfloat += (size_t)table[k].count;
+        if (nslots > 0)
+            fixed = (size_t)(qn_vn_binary_entry_at(ks[k], p, 0) - p);
+        nslots = qn_vn_binary_plan(ks[k], slots);
+        for (b = slots_end(slots, nslots); b < fixed; b++)
+            if (p[b] != 0)
+                return; /* reserved bytes the writer writes as 0 */
     }
-    if (qn_vn_binary_write(ks, m, floats, ints, out, sizeof out) == n && memcmp(out, packet, n) != 0)
+    if (qn_vn_binary_write(ks, m, floats, ints, out, sizeof out) != n || memcmp(out, packet, n) != 0)
         abort();
 }
 
@@ -122,8 +187,10 @@ static size_t run(const unsigned char *data, size_t n, size_t chunk, unsigned lo
                 rows[events].kind = (int)ev.kind;
                 rows[events].reason = ev.reason;
             }
-            if (ev.kind == QN_VN_EVENT_BINARY)
+            if (ev.kind == QN_VN_EVENT_BINARY) {
+                check_located(ev.bytes, ev.length);
                 rewrite(ev.bytes, ev.length);
+            }
             covered += ev.length;
             *digest = *digest * 1000003u + ev.offset * 31u + (unsigned)ev.kind * 7u +
                       (unsigned)ev.reason;
