@@ -630,3 +630,361 @@ def test_mixed_stream_is_independent_of_threads_and_chunks(
     assert len(one.messages["ERR"]) == 20_000 and len(one.messages["WRG6"]) == 20_000
     monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut records
     _same(vn.read(data, threads=threads), one)
+
+
+# --- the whole binary protocol: every group, extension words, variable fields ---------
+
+
+def _sample(name: str, kinds: str, entries: tuple | None, seed: int) -> list[object]:
+    """Values of a field exact on the wire (floats k/8, integers in range, signed ones
+    negative), the entries of a variable-length field as two of them."""
+
+    def one(kind: str, j: int) -> object:
+        return (j + seed) / 8 - 2 if kind == "f" else -1 - j - seed if kind == "s" else j + seed
+
+    values: list[object] = [one(c, j) for j, c in enumerate(kinds)]
+    if entries is not None:
+        values[entries[2]] = [[one(c, j + e) for j, c in enumerate(entries[1])] for e in (1, 2)]
+    return values
+
+
+_GROUPS = ("common", "time", "imu", "gnss1", "attitude", "ins", "gnss2", "gnss3")
+
+
+@pytest.mark.parametrize("group", _GROUPS)
+def test_every_field_of_a_group_round_trips(group: str) -> None:
+    """All the fields of one group in one packet, from the documented layouts: every
+    column comes back exactly, with its unit, and the entries in their own kind."""
+    fields = {
+        name: _sample(name, kinds, entries, k)
+        for k, (_, _, _, name, kinds, entries) in enumerate(_ext.BINARY_TABLE)
+        if name.startswith(f"{group}.")
+    }
+    log = vn.read(vn.format_binary(fields))
+    assert len(log.rejected) == 0
+    (kind,) = (k for k in log.messages if "/" not in k)
+    assert kind.split(".")[0] == group
+    rec = log.messages[kind][0]
+    for name, values in fields.items():
+        entry = _ext.BINARY_TABLE[_ext_index(name)][5]
+        for j, (column, unit) in enumerate(vn.BINARY_FIELDS[name]):
+            assert (column, unit) in log.fields[kind]
+            want = len(values[j]) if entry is not None and j == entry[2] else values[j]
+            if name == "attitude.dcm":  # written row by row as given, read row-major
+                want = values[j]
+            assert rec[column] == want, (name, column)
+        if entry is not None:
+            rows = log.messages[f"{kind}/{name.replace('.', '_')}"]
+            assert [list(r)[:-2] for r in rows.tolist()] == values[entry[2]]
+            assert set(rows["offset"]) == {0} and set(rows["line"]) == {1}
+
+
+def _ext_index(name: str) -> int:
+    return [entry[3] for entry in _ext.BINARY_TABLE].index(name)
+
+
+def test_binary_kinds_are_named_by_header() -> None:
+    """The same header bytes give the same kind: groups in wire order with their field
+    words, an extension word after a dot, GNSS3 (second group byte) last."""
+    packet = vn.format_binary({"gnss3.tow": 10**12, "gnss1.status": 5, "time.gps_week": 2165})
+    assert packet[:11].hex() == "fa8a100800008002000200"  # little-endian words
+    log = vn.read(packet + packet)
+    assert list(log.messages) == ["time.0008+gnss1.8000.0002+gnss3.0002"]
+    rec = log.messages["time.0008+gnss1.8000.0002+gnss3.0002"]
+    assert rec["gnss3_tow"].tolist() == [10**12] * 2 and rec["gnss1_status"].tolist() == [5, 5]
+    assert rec["gps_week"].tolist() == [2165, 2165]
+    records = list(vn.iter_messages(io.BytesIO(packet)))
+    assert [(r.kind, r.name) for r in records] == [
+        ("binary", "time.0008+gnss1.8000.0002+gnss3.0002")
+    ]
+    assert records[0].values == {"gps_week": 2165, "gnss1_status": 5, "gnss3_tow": 10**12}
+
+
+def test_colliding_columns_take_their_group_prefix() -> None:
+    """The first field in wire order keeps a name; later ones take their group's."""
+    log = vn.read(
+        vn.format_binary(
+            {
+                "common.time_startup": 1,
+                "time.time_startup": 2,
+                "common.position": [48.0, 9.0, 300.0],
+                "ins.pos_lla": [48.5, 9.5, 301.0],
+                "imu.accel": [1.0, 2.0, 3.0],
+                "common.accel": [4.0, 5.0, 6.0],
+            }
+        )
+    )
+    (rec,) = log.messages["common.0141+time.0001+imu.0200+ins.0002"]
+    assert (rec["time_startup"], rec["time_time_startup"]) == (1, 2)
+    assert (rec["latitude"], rec["ins_latitude"]) == (48.0, 48.5)
+    assert (rec["accel_x"], rec["imu_accel_x"]) == (4.0, 1.0)  # common comes first
+
+
+def test_variable_length_fields_are_walked_per_packet() -> None:
+    """SatInfo of 0..4 satellites in packets of one header: each packet's length found
+    by walking the count, the field after it decoded where it falls, one entry row per
+    satellite joined to its packet by offset and line; a logger's text between them."""
+    packets = []
+    for n in range(5):
+        sats = [(2, 10 + s, 0x1D, 40 - s, 7, 45 - 20 * s, -170 + 90 * s) for s in range(n)]
+        packets.append(
+            vn.format_binary({"gnss2.sat_info": [sats], "gnss2.status": 0x100 + n}) + b"\n"
+        )
+        packets.append(f"logger: {n} satellites\r\n".encode())
+    data = b"".join(packets)
+    log = vn.read(data)
+    head = log.messages["gnss2.c000.0002"]
+    sats = log.messages["gnss2.c000.0002/gnss2_sat_info"]
+    assert head["gnss2_sat_count"].tolist() == [0, 1, 2, 3, 4]
+    assert head["gnss2_status"].tolist() == [0x100, 0x101, 0x102, 0x103, 0x104]
+    assert len(sats) == 10 and sats["azimuth"].tolist()[-4:] == [-170, -80, 10, 100]
+    assert sats["elevation"].tolist()[-4:] == [45, 25, 5, -15]
+    joined = dict(zip(head["offset"].tolist(), head["gnss2_sat_count"].tolist(), strict=True))
+    assert Counter(sats["offset"].tolist()) == {o: c for o, c in joined.items() if c}
+    assert set(log.rejected["reason"]) == {"garbage"}  # the logger's text, not the packets
+    assert log.rejected["length"].sum() + sum(len(p) - 1 for p in packets[::2]) == len(data)
+    for chunk in (1, 7, 64):  # the same events whatever the stream's chunks
+        records = [r for r in vn.iter_messages(io.BytesIO(data), chunk_size=chunk)]
+        assert [r.values.get("gnss2_sat_count") for r in records if r.kind == "binary"] == [
+            0,
+            1,
+            2,
+            3,
+            4,
+        ]
+        assert records[-2].values["gnss2_sat_info"][3]["azimuth"] == 100
+
+
+def test_fields_no_source_settles_stay_unknown() -> None:
+    """Time bit 10 (1 byte in UM001, absent from PL and the SDK) and an extension word
+    of the common group: the packet is reported, never guessed; the next one is read."""
+    good = vn.format_binary({"time.gps_week": 2165})
+
+    def packet(header: bytes, payload: int) -> bytes:
+        body = header[1:] + bytes(payload)
+        return header[:1] + body + _ext.crc16(body).to_bytes(2, "big")
+
+    time10 = packet(bytes.fromhex("fa020004"), 1)
+    common_ext = packet(bytes.fromhex("fa0100800100"), 8)
+    log = vn.read(time10 + good + common_ext + good)
+    assert log.messages["time.0008"]["gps_week"].tolist() == [2165, 2165]
+    assert list(log.rejected["reason"]) == ["unknown message or register"] * 2
+    assert log.rejected["offset"].tolist() == [0, len(time10) + len(good)]
+
+
+def _group_packets(n: int, seed: int) -> list[bytes]:
+    """Packets of Time, IMU, GNSS1 (SatInfo, RawMeas), Attitude, INS and GNSS3 fields."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(n):
+        sats = [tuple(int(v) for v in rng.integers(0, 100, 7)) for _ in range(k % 4)]
+        raw = [(1, 5, 0, 3, -7, 40, 9, 2.1e7 + k, -1.1e8, -1234.5)] * (k % 3)
+        choice = k % 3
+        if choice == 0:
+            fields = {"time.time_startup": k, "imu.uncomp_mag": rng.normal(size=3)}
+        elif choice == 1:
+            fields = {"gnss1.sat_info": [sats], "gnss1.raw_meas": [1.5 * k, 2165, raw]}
+        else:
+            fields = {"ins.pos_lla": rng.normal(size=3), "gnss3.time_info": [k % 8, -18]}
+        out.append(vn.format_binary(fields))
+    return out
+
+
+def test_damaged_packets_of_every_group_lose_only_themselves() -> None:
+    """Bytes flipped, inserted or deleted in packets of the new groups: every untouched
+    packet is read, every byte accounted for, the same on any number of threads."""
+    rng = np.random.default_rng(21)
+    packets = _group_packets(3000, 4)
+    intact = []
+    for k, p in enumerate(packets):
+        if rng.random() < 0.3:
+            b = bytearray(p)
+            at = int(rng.integers(1, len(b)))
+            b[at] ^= int(rng.integers(1, 256))
+            packets[k] = bytes(b)
+            intact.append(False)
+        else:
+            intact.append(True)
+    data = b"".join(packets)
+    log = vn.read(data, threads=1)
+    offsets = np.cumsum([0] + [len(p) for p in packets])[:-1]
+    got = {int(o) for kind, a in log.messages.items() if "/" not in kind for o in a["offset"]}
+    assert {int(o) for o, ok in zip(offsets, intact, strict=True) if ok} <= got
+    accepted = sum(len(a) for k, a in log.messages.items() if "/" not in k)
+    assert accepted >= sum(intact)
+    _same(vn.read(data, threads=2), log)
+
+
+@pytest.mark.parametrize("threads", [2, 3])
+def test_variable_packets_give_the_single_thread_result(
+    threads: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = b"".join(_group_packets(60_000, 5))  # about 3.5 MB
+    one = vn.read(data, threads=1)
+    assert any("/gnss1_raw_meas" in k for k in one.messages)
+    _same(vn.read(data, threads=threads), one)
+    monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut packets
+    _same(vn.read(data, threads=threads), one)
+
+
+def _csv_rows(path: Path, k: int) -> tuple[list[str], list[list[str]]]:
+    import csv
+
+    rows = list(csv.reader(path.open()))
+    return rows[0], rows[1 :: max(1, (len(rows) - 1) // k)][:k]
+
+
+def _bits(row: dict[str, str], prefix: str, names: tuple[str, ...]) -> int:
+    return sum(int(row[f"{prefix}::{n}"]) << i for i, n in enumerate(names))
+
+
+_OK = ("timeOk", "dateOk", "utcTimeValid")
+
+
+@pytest.mark.parametrize("export", ["fixedsize-vn310-imu.csv", "static-vn310-imu.csv"])
+def test_vn310_imu_exports_rebuilt(vectornav_dir: Path, export: str) -> None:
+    """Packets rebuilt from rows of the VN-310 exports (Time, IMU, GNSS1, Attitude):
+    the decoded columns equal the export's values, float32 as the wire has them."""
+    header, rows = _csv_rows(vectornav_dir / "vn310-binary-export" / export, 12)
+    # the export's column of each of ours; the export drops units on a few headers
+    ours = {
+        "uncomp_mag": "IMU::UncompMag",
+        "uncomp_accel": "IMU::UncompAccel",
+        "uncomp_rate": "IMU::UncompGyro",
+        "mag": "IMU::Mag",
+        "accel": "IMU::Accel",
+        "rate": "IMU::AngularRate",
+        "dvel": "IMU::DeltaVel",
+        "dtheta": "IMU::DeltaTheta",
+    }
+    for line in rows:
+        row = {h.split(" [")[0]: v for h, v in zip(header, line, strict=True)}
+
+        def vec(name: str, axes: str = "XYZ", row: dict[str, str] = row) -> list[float]:
+            return [float(row[f"{name}::{a}"]) for a in axes]
+
+        q = vec("Att::Quaternion", "wxyz")
+        fields = {
+            "time.time_startup": int(row["Time::TimeStartup"]),
+            "time.gps_tow": int(row["Time::GpsTow"]),
+            "time.gps_week": int(row["Time::GpsWeek"]),
+            "time.time_status": _bits(row, "Time::TimeStatus", _OK),
+            "imu.uncomp_mag": vec("IMU::UncompMag"),
+            "imu.uncomp_accel": vec("IMU::UncompAccel"),
+            "imu.uncomp_gyro": vec("IMU::UncompGyro"),
+            "imu.temperature": [float(row["IMU::Temp"])],
+            "imu.pressure": [float(row["IMU::Pres"])],
+            "imu.delta_theta": [float(row["IMU::DeltaTime"]), *vec("IMU::DeltaTheta")],
+            "imu.delta_vel": vec("IMU::DeltaVel"),
+            "imu.mag": vec("IMU::Mag"),
+            "imu.accel": vec("IMU::Accel"),
+            "imu.angular_rate": vec("IMU::AngularRate"),
+            "gnss1.tow": int(row["GNSS1::Tow"]),
+            "gnss1.week": int(row["GNSS1::Week"]),
+            "gnss1.time_info": [
+                _bits(row, "GNSS1::TimeInfo::Status", _OK),
+                int(row["GNSS1::TimeInfo::LeapSeconds"]),
+            ],
+            "attitude.yaw_pitch_roll": vec("Att::YawPitchRoll", "YPR"),
+            "attitude.quaternion": q[1:] + q[:1],  # the wire is scalar last
+            "attitude.ypr_uncertainty": vec("Att::YprU", "YPR"),
+        }
+        log = vn.read(vn.format_binary(fields))
+        (rec,) = log.messages["time.020d+imu.07fe+gnss1.1006+attitude.0106"]
+        units = dict(log.fields["time.020d+imu.07fe+gnss1.1006+attitude.0106"])
+        assert rec["time_startup"] == int(row["Time::TimeStartup"])
+        assert rec["gps_tow"] == int(row["Time::GpsTow"]) and units["gps_tow"] == "ns"
+        assert rec["gnss1_tow"] == int(row["GNSS1::Tow"]) and units["gnss1_tow"] == "ns"
+        assert rec["gnss1_leap_seconds"] == int(row["GNSS1::TimeInfo::LeapSeconds"])
+        assert [rec["time_status"] >> i & 1 for i in range(3)] == [
+            int(row[f"Time::TimeStatus::{n}"]) for n in _OK
+        ]
+        for column, theirs in ours.items():
+            got = [rec[f"{column}_{a}"] for a in "xyz"]
+            np.testing.assert_array_equal(got, np.float32(vec(theirs)), err_msg=column)
+        assert rec["temperature"] == np.float32(row["IMU::Temp"]) and units["temperature"] == "degC"
+        assert rec["delta_time"] == np.float32(row["IMU::DeltaTime"]) and units["dtheta_x"] == "deg"
+        assert [rec["qx"], rec["qy"], rec["qz"], rec["qw"]] == list(np.float32(q[1:] + q[:1]))
+        assert [rec["yaw_u"], rec["pitch_u"], rec["roll_u"]] == list(
+            np.float32(vec("Att::YprU", "YPR"))
+        )
+
+
+def test_vn310_gnss_export_rebuilt(vectornav_dir: Path) -> None:
+    """Packets rebuilt from the VN-310 GNSS export's rows: Time (UTC, counts), GNSS1 and
+    GNSS2 (SatInfo satellites, RawMeas measurements), INS; the decoded values equal the
+    export's (the exporter splits flag words into bits: put back together here)."""
+    header, rows = _csv_rows(
+        vectornav_dir / "vn310-binary-export" / "dynamicsize-vn310-gnss.csv", 8
+    )
+    rows.append(list(csv_last(vectornav_dir)))
+    for line in rows:
+        row = {h.split(" [")[0]: v for h, v in zip(header, line, strict=True)}
+        fields: dict[str, object] = {
+            "time.time_utc": [
+                int(row[f"Time::TimeUTC::{n}"])
+                for n in ("year", "month", "day", "hour", "min", "sec", "ms")
+            ],
+            "time.sync_in_count": int(row["Time::SyncInCnt"]),
+            "time.sync_out_count": int(row["Time::SyncOutCnt"]),
+            "ins.pos_lla": [
+                float(row[f"INS::PosLla::{n}"]) for n in ("latitude", "longitude", "altitude")
+            ],
+            "ins.pos_ecef": [float(row[f"INS::PosEcef::{a}"]) for a in "XYZ"],
+            "ins.vel_ned": [float(row[f"INS::VelNed::{a}"]) for a in "NED"],
+            "ins.pos_uncertainty": [float(row["INS::PosU"])],
+        }
+        sats: dict[str, list[list[int]]] = {}
+        for g in ("GNSS1", "GNSS2"):
+            cells = [
+                c.split("|") for c in row[f"{g}::SatInfo::Satellites"].strip("[]").split("][") if c
+            ]
+            sats[g] = [
+                [
+                    int(c[0]),
+                    int(c[1]),
+                    sum(int(b) << i for i, b in enumerate(c[2:9])),
+                    *map(int, c[9:]),
+                ]
+                for c in cells
+            ]
+            raw = [
+                c.split("|") for c in row[f"{g}::RawMeas::Satellites"].strip("[]").split("][") if c
+            ]
+            meas = [
+                [
+                    *map(int, c[:6]),
+                    sum(int(b) << i for i, b in enumerate(c[6:15])),
+                    *map(float, c[15:]),
+                ]
+                for c in raw
+            ]
+            fields[f"{g.lower()}.sat_info"] = [sats[g]]
+            fields[f"{g.lower()}.raw_meas"] = [
+                float(row[f"{g}::RawMeas::Tow"]),
+                int(row[f"{g}::RawMeas::Week"]),
+                meas,
+            ]
+            assert len(sats[g]) == int(row[f"{g}::SatInfo::NumSats"])
+            assert len(meas) == int(row[f"{g}::RawMeas::NumSats"])
+        log = vn.read(vn.format_binary(fields))
+        kind = "time.01c0+gnss1.c000.0001+ins.0216+gnss2.c000.0001"
+        (rec,) = log.messages[kind]
+        assert rec["utc_year"] == int(row["Time::TimeUTC::year"])
+        assert rec["utc_ms"] == int(row["Time::TimeUTC::ms"])
+        assert [rec["latitude"], rec["longitude"]] == fields["ins.pos_lla"][:2]  # float64
+        assert rec["gnss1_raw_tow"] == float(row["GNSS1::RawMeas::Tow"])
+        got = log.messages[f"{kind}/gnss2_sat_info"]
+        assert [list(r)[:-2] for r in got.tolist()] == sats["GNSS2"]
+        measured = log.messages[f"{kind}/gnss1_raw_meas"]
+        want = fields["gnss1.raw_meas"][2]
+        assert measured["pseudorange"].tolist() == [m[7] for m in want]  # float64
+        np.testing.assert_array_equal(measured["doppler"], np.float32([m[9] for m in want]))
+
+
+def csv_last(vectornav_dir: Path) -> list[str]:
+    """The GNSS export's last row (the only ones with satellites are at the end)."""
+    import csv
+
+    path = vectornav_dir / "vn310-binary-export" / "dynamicsize-vn310-gnss.csv"
+    return list(csv.reader(path.open()))[-1]

@@ -114,9 +114,7 @@ def _gnss(group: str) -> dict[str, tuple[tuple[str, str], ...]]:
         "status": (("status", "1"),),
         "alt_msl": (("alt_msl", "m"),),
     }
-    return {
-        f"{group}.{k}": tuple((f"{group}_{c}", u) for c, u in v) for k, v in fields.items()
-    }
+    return {f"{group}.{k}": tuple((f"{group}_{c}", u) for c, u in v) for k, v in fields.items()}
 
 
 #: The columns and units of each decodable binary field, by its name in the C core's table
@@ -219,8 +217,8 @@ BINARY_ENTRIES: dict[str, tuple[tuple[str, str], ...]] = {
 }
 
 # the C core's table of decodable binary fields, (group, bit, count, name, kinds, entries):
-# kinds "f", "s" or "u" per value (float, signed or unsigned integer), entries None or (name, kinds, the value that counts them);
-# and each name's index in it
+# kinds "f", "s" or "u" per value (float, signed or unsigned integer), entries None or
+# (name, kinds, the value that counts them); and each name's index in it
 _BINARY_TABLE = _ext.BINARY_TABLE
 _BINARY_INDEX = {entry[3]: k for k, entry in enumerate(_BINARY_TABLE)}
 
@@ -266,8 +264,9 @@ class Log:
         ``attitude_yaw`` beside the common group's ``yaw``). The entries of a
         variable-length GNSS field have a kind of their own, ``"<layout>/gnss1_sat_info"``
         or ``"<layout>/gnss1_raw_meas"``: one row per satellite or measurement
-        (`BINARY_ENTRIES`) with the ``offset`` and ``line`` of its packet. Each also has ``offset`` (byte offset of the record in the
-        input) and ``line`` (its line number, from 1).
+        (`BINARY_ENTRIES`) with the ``offset`` and ``line`` of its packet. Each also has
+        ``offset`` (byte offset of the record in the input) and ``line`` (its line number,
+        from 1).
     fields : dict of str to tuple of (str, str)
         For each kind of `messages`, its columns but ``offset`` and ``line``, in order, each
         as ``(column, unit)``: the sensor's units (``"deg"``, ``"ns"``, ``"1"`` for counts,
@@ -482,7 +481,7 @@ def format_binary(fields: Mapping[str, Any]) -> bytes:
         ``"time.time_utc"``, ``"attitude.dcm"``, ``"gnss1.sat_info"``, ...; see
         `BINARY_FIELDS`) to its values in the units and order of `read`'s columns: a field
         of one integer value (times in ns, status words, counts) takes an integer (exact to
-        64 bits), others a sequence, the quaternion scalar last, the DCM as a 3x3 matrix
+        64 bits) or a float, others a sequence, the quaternion scalar last, the DCM as a 3x3 matrix
         with ``v_body = C v_ref`` (sent column by column, as the sensor does). In a
         variable-length field (``gnssN.sat_info``, ``gnssN.raw_meas``) the list of its
         entries (each a sequence of the `BINARY_ENTRIES` values) stands in place of its
@@ -515,7 +514,8 @@ def format_binary(fields: Mapping[str, Any]) -> bytes:
             raise ValueError(f"unknown binary field {name!r}; one of {sorted(_BINARY_INDEX)}")
         k = _BINARY_INDEX[name]
         _, _, count, _, kinds, entries = _BINARY_TABLE[k]
-        values = [v] if count == 1 and entries is None and kinds != "f" else _flat(name, v)
+        alone = count == 1 and not isinstance(v, (list, tuple, np.ndarray))
+        values = [v] if alone else _flat(name, v)
         listed = []
         if entries is not None:  # the entries stand in place of the count
             listed = [np.ravel(np.asarray(e, dtype=object)).tolist() for e in values[entries[2]]]
