@@ -172,8 +172,8 @@ BINARY_FIELDS: dict[str, tuple[tuple[str, str], ...]] = {
     "attitude.linear_accel_body": _vector("lin_accel", "m/s^2"),
     "attitude.linear_accel_ned": _vector("lin_accel", "m/s^2", _NED),
     "attitude.ypr_uncertainty": (("yaw_u", "deg"), ("pitch_u", "deg"), ("roll_u", "deg")),
-    "attitude.heave": (("heave", "m"), ("heave_rate", "m/s"), ("delayed_heave", "m")),
-    "attitude.att_uncertainty": (("att_u", "deg"),),
+    "attitude.heave": (("heave", ""), ("heave_rate", ""), ("delayed_heave", "")),  # SDK: no unit
+    "attitude.att_uncertainty": (("att_u", ""),),
     "ins.ins_status": (("ins_status", "1"),),
     "ins.pos_lla": _LLA,
     "ins.pos_ecef": _vector("pos_ecef", "m"),
