@@ -298,25 +298,45 @@ static inline int qn_vn_wire_bytes(qn_vn_wire_type type)
     return width[type];
 }
 
+static inline uint32_t qn_vn_le32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
 static inline qn_vn_value qn_vn_wire_value(qn_vn_wire_type type, const unsigned char *p)
 {
-    unsigned long long bits = 0;
     qn_vn_value v;
-    int i;
-    for (i = qn_vn_wire_bytes(type) - 1; i >= 0; i--)
-        bits = bits << 8 | p[i];
-    if (type == QN_VN_F32) {
-        const uint32_t u = (uint32_t)bits;
+    switch (type) { /* each width spelled out: compilers make one load of each */
+    case QN_VN_F32: {
+        const uint32_t u = qn_vn_le32(p);
         float f;
         memcpy(&f, &u, sizeof f);
         v.f = f;
-    } else if (type == QN_VN_F64) {
-        memcpy(&v.f, &bits, sizeof v.f);
-    } else if (type == QN_VN_I8 || type == QN_VN_I16) { /* two's complement */
-        const unsigned long long sign = 1ull << (8 * qn_vn_wire_bytes(type) - 1);
-        v.i = bits & sign ? (long long)(bits - sign) - (long long)sign : (long long)bits;
-    } else {
-        memcpy(&v.i, &bits, sizeof v.i);
+        break;
+    }
+    case QN_VN_F64:
+    case QN_VN_U64: {
+        const uint64_t u = qn_vn_le32(p) | (uint64_t)qn_vn_le32(p + 4) << 32;
+        if (type == QN_VN_F64)
+            memcpy(&v.f, &u, sizeof v.f);
+        else
+            memcpy(&v.i, &u, sizeof v.i); /* its bits: times beyond 2^63 ns do not occur */
+        break;
+    }
+    case QN_VN_U32:
+        v.i = (long long)qn_vn_le32(p);
+        break;
+    case QN_VN_U16:
+        v.i = (long long)(p[0] | (unsigned)p[1] << 8);
+        break;
+    case QN_VN_I16: /* two's complement */
+        v.i = (long long)(p[0] | (unsigned)p[1] << 8) - ((long long)(p[1] & 0x80u) << 9);
+        break;
+    case QN_VN_I8:
+        v.i = (long long)p[0] - ((long long)(p[0] & 0x80u) << 1);
+        break;
+    default:
+        v.i = (long long)p[0];
     }
     return v;
 }
