@@ -772,6 +772,21 @@ def test_fields_no_source_settles_stay_unknown() -> None:
     assert log.rejected["offset"].tolist() == [0, len(time10) + len(good)]
 
 
+def test_format_binary_rejects_values_out_of_their_types() -> None:
+    with pytest.raises(ValueError, match="signed integer"):
+        vn.format_binary({"gnss1.time_info": [1, 2**63]})
+    with pytest.raises(ValueError, match="out of its field's range"):
+        vn.format_binary({"gnss1.time_info": [1, -129]})  # i8
+    with pytest.raises(ValueError, match="out of its field's range"):
+        vn.format_binary({"time.time_utc": [24, 256, 1, 0, 0, 0, 0]})  # u8 month
+    with pytest.raises(ValueError, match="entries as a list"):
+        vn.format_binary({"gnss1.raw_meas": [1.0, 2165]})
+    with pytest.raises(ValueError, match=r"an entry of gnss1\.sat_info takes 7 values"):
+        vn.format_binary({"gnss1.sat_info": [[(1, 2, 3)]]})  # 3 values of a satellite's 7
+    with pytest.raises(ValueError, match="out of its field's range"):  # the SDK's 35 at most
+        vn.format_binary({"gnss1.sat_info": [[(0, 1, 0, 40, 7, 10, 20)] * 36]})
+
+
 def _group_packets(n: int, seed: int) -> list[bytes]:
     """Packets of Time, IMU, GNSS1 (SatInfo, RawMeas), Attitude, INS and GNSS3 fields."""
     rng = np.random.default_rng(seed)

@@ -518,10 +518,16 @@ def format_binary(fields: Mapping[str, Any]) -> bytes:
         values = [v] if alone else _flat(name, v)
         listed = []
         if entries is not None:  # the entries stand in place of the count
+            if len(values) != count or not isinstance(values[entries[2]], (list, tuple)):
+                raise ValueError(f"{name} takes {count} values, its entries as a list: {v!r}")
             listed = [np.ravel(np.asarray(e, dtype=object)).tolist() for e in values[entries[2]]]
             values = [*values[: entries[2]], len(listed), *values[entries[2] + 1 :]]
-        if len(values) != count or any(len(e) != len(entries[1]) for e in listed):
+        if len(values) != count:
             raise ValueError(f"{name} takes {count} values ({BINARY_FIELDS[name]}), got {v!r}")
+        for e in listed:
+            if len(e) != len(entries[1]):
+                columns = BINARY_ENTRIES[entries[0]]
+                raise ValueError(f"an entry of {name} takes {len(columns)} values ({columns})")
         in_entries = ((x, c) for e in listed for x, c in zip(e, entries[1], strict=True))
         for value, kind in [*zip(values, kinds, strict=True), *in_entries]:
             if kind == "f":

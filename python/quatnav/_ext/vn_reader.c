@@ -106,7 +106,8 @@ static PyObject *VnReader_finish(VnReader *self, PyObject *noargs)
 static PyMethodDef VnReader_methods[] = {
     {"feed", (PyCFunction)VnReader_feed, METH_VARARGS, "feed(data): parse a chunk"},
     {"finish", (PyCFunction)VnReader_finish, METH_NOARGS,
-     "the end of the input: {(header, register): rows, 'binary': [(fields, rows)], "
+     "the end of the input: {(header, register): rows, 'binary': [(kind, fields, rows, "
+     "[(field, entry rows)])], "
      "'rejected': rows}"},
     {NULL, NULL, 0, NULL},
 };
