@@ -38,7 +38,7 @@ const unsigned char qn_vn_field_size[QN_VN_N_GROUPS][QN_VN_MAX_BIT] = {
  * _calculateBinaryMeasurementTypeSize, and FaPacketExtractor::extract): a
  * fixed part whose byte count_at holds the number of entries, then the
  * entries. The SDK refuses more entries than its arrays hold (max). */
-const qn_vn_variable qn_vn_variables[2] = {
+static const qn_vn_variable variables[2] = {
     {14, 2, 0, 8, 35},  /* SatInfo: u8 count, u8 reserved; 8 bytes a satellite */
     {16, 12, 10, 28, 55}, /* RawMeas: f64 tow, u16 week, u8 count, u8 reserved; 28 bytes each */
 };
@@ -49,8 +49,8 @@ const qn_vn_variable *qn_vn_variable_of(int group, int bit)
     if (group != QN_VN_GROUP_GNSS1 && group != QN_VN_GROUP_GNSS2 && group != QN_VN_GROUP_GNSS3)
         return 0;
     for (k = 0; k < 2; k++)
-        if (qn_vn_variables[k].bit == bit)
-            return &qn_vn_variables[k];
+        if (variables[k].bit == bit)
+            return &variables[k];
     return 0;
 }
 
