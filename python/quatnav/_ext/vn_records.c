@@ -100,20 +100,21 @@ static int add_entries(layout *L, int e, const unsigned char *p, const size_t *b
 
 static int add_binary(layout *layouts, size_t *nlayouts, const qn_vn_event *ev)
 {
-    const size_t h = qn_vn_binary_header_length(ev->bytes);
     const unsigned char *p = ev->bytes;
     size_t l, c, walked[QN_VN_MAX_LOCATED];
     const size_t *base;
     unsigned char *row;
     layout *L;
     int e;
+    /* a header says where it ends, so a packet that starts with a known header has it */
     for (l = 0; l < *nlayouts; l++)
-        if (layouts[l].header_len == h && memcmp(layouts[l].header, p, h) == 0)
+        if (layouts[l].header_len <= ev->length &&
+            memcmp(layouts[l].header, p, layouts[l].header_len) == 0)
             break;
     if (l == *nlayouts) {
         if (l == N_LAYOUTS)
             return 2; /* more layouts than kept: reported as unknown */
-        plan_layout(&layouts[l], ev, h);
+        plan_layout(&layouts[l], ev, qn_vn_binary_header_length(p));
         ++*nlayouts;
     }
     L = &layouts[l];
