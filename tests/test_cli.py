@@ -199,7 +199,7 @@ def test_simulate_binary_then_info_convert_plot(
     assert main(["info", str(log)]) == 0
     out = capsys.readouterr().out
     assert (
-        "binary: 200 records" in out
+        "common.0531: 200 records" in out
         and "sample rate 50 Hz from time_startup; span 12.345 .. 16.325 s (3.98 s)" in out
     )
     npz = tmp_path / "sim.npz"
@@ -665,11 +665,6 @@ def test_live_port_fields_all_needs_a_kind(
     assert main(["convert", "--port", "fake", "-o", str(out), "--fields", "all"]) == 2
 
 
-@pytest.mark.xfail(
-    reason="vn.read names a second binary layout binary_2 and iter_messages binary, until "
-    "binary kinds are named by their content (issue 12, the reader's side)",
-    strict=False,
-)
 def test_one_naming_of_two_binary_layouts(tmp_path: Path) -> None:
     log = tmp_path / "layouts.bin"
     log.write_bytes(packets_100hz(3) + vn.format_binary({"common.time_startup": 7}))

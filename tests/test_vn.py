@@ -276,9 +276,10 @@ def test_corrupted_stream_keeps_every_untouched_record() -> None:
     offsets = np.cumsum([0] + [len(b) for b in records])[:-1]
     is_binary = np.arange(len(records)) % 3 == 2
     assert set(log.messages["QTN"]["offset"]) == set(offsets[np.array(intact) & ~is_binary])
-    assert set(log.messages["binary"]["offset"]) == set(offsets[np.array(intact) & is_binary])
+    packets = log.messages["common.0011"]  # time_startup (bit 0) and quaternion (bit 4)
+    assert set(packets["offset"]) == set(offsets[np.array(intact) & is_binary])
     np.testing.assert_array_equal(
-        log.messages["binary"]["time_startup"],
+        packets["time_startup"],
         10**7 * np.flatnonzero(np.array(intact) & is_binary),
     )
     assert sum(log.rejected["length"]) + sum(
@@ -292,8 +293,8 @@ def test_format_binary_round_trip() -> None:
     rng = np.random.default_rng(8)
     fields = {}
     for name, columns in vn.BINARY_FIELDS.items():
-        if name.startswith("attitude.") and name != "attitude.dcm":
-            continue  # one packet: the attitude group's columns would be prefixed
+        if not name.startswith("common.") and name != "attitude.dcm":
+            continue  # the other groups are written and read back in the last section
         if columns[0][1] == "ns":
             fields[name] = 2**60 + int(rng.integers(1 << 30))
         elif name in ("common.ins_status", "common.sync_in_count"):
@@ -304,7 +305,7 @@ def test_format_binary_round_trip() -> None:
     packet = vn.format_binary(fields)
     log = vn.read(packet)
     assert len(log.rejected) == 0
-    rec = log.messages["binary"][0]
+    rec = log.messages["common.7fff+attitude.0008"][0]
     for name, value in fields.items():
         got = [rec[c] for c, _ in vn.BINARY_FIELDS[name]]
         if name == "attitude.dcm":
@@ -319,7 +320,7 @@ def test_format_binary_round_trip() -> None:
     b2 = bytes.fromhex(
         "FA 01 09 00 70 05 00 03 0A 00 00 00 48 0E 2C 42 08 4C 37 C1 10 38 8B C2 D4 CB"
     )
-    r = vn.read(b2).messages["binary"][0]
+    r = vn.read(b2).messages["common.0009"][0]
     again = vn.format_binary(
         {
             "common.time_startup": r["time_startup"],
@@ -332,7 +333,7 @@ def test_format_binary_round_trip() -> None:
 def test_format_binary_rejects_bad_requests() -> None:
     with pytest.raises(ValueError, match="unknown binary field"):
         vn.format_binary({"common.nothing": 1})
-    with pytest.raises(ValueError, match="has 4 values"):
+    with pytest.raises(ValueError, match="takes 4 values"):
         vn.format_binary({"common.quaternion": [1, 2, 3]})
     with pytest.raises(ValueError, match="at least one field"):
         vn.format_binary({})
@@ -367,7 +368,7 @@ def test_binary_packets_are_decoded() -> None:
     corrupted = bytes([*b1[:6], b1[6] ^ 1, *b1[7:]])
     log = vn.read(ypr + b1 + corrupted + b2 + ypr)
     assert len(log.messages["YPR"]) == 2
-    first, second = log.messages["binary"], log.messages["binary_2"]
+    first, second = log.messages["common.0008"], log.messages["common.0009"]
     assert list(first["offset"]) == [len(ypr)]
     np.testing.assert_allclose(first["yaw"], [43.578686], rtol=1e-7)
     np.testing.assert_allclose(first["roll"], [-2.0249654e-3], rtol=1e-7)
@@ -387,7 +388,7 @@ def test_binary_dcm_is_row_major() -> None:
         "F3 04 35 3F 00 00 00 00 00 00 80 BF 00 00 00 00 00 00 80 3F 00 00 00 00 00 00 00 00 "
         "00 00 00 00 00 00 00 00 00 00 80 3F 84 53"
     )
-    rec = vn.read(att).messages["binary"][0]
+    rec = vn.read(att).messages["attitude.000e"][0]
     C = np.array([[rec[f"c{i}{j}"] for j in range(3)] for i in range(3)])
     q = np.array([rec["qx"], rec["qy"], rec["qz"], rec["qw"]])
     np.testing.assert_allclose(C, qn.quat_to_dcm(q), atol=1e-7)
@@ -434,7 +435,7 @@ def test_threads_give_exactly_the_single_thread_result(
         damaged[at] = int(rng.integers(256))
     binary = simulate.binary_recording(300, 100)
     nested = _nested_packets(30_001)  # 3.8 MB, cut inside packets
-    vectors = [name for name, cols in vn.BINARY_FIELDS.items() if len(cols) > 1]
+    vectors = [name for _, _, n, name, kinds, _ in _ext.BINARY_TABLE if n > 1 and "u" not in kinds]
     pairs = [(a, b) for i, a in enumerate(vectors) for b in vectors[i + 1 :]][:20]
     layouts = b"".join(  # 20 layouts: one parser keeps 16, reports the rest as unknown
         vn.format_binary(
@@ -522,16 +523,25 @@ def test_rejected_rows_are_the_stream_events() -> None:
 
 
 def test_binary_rows_follow_the_core_field_table() -> None:
+    """Every field of the table in one packet: a column per value, each with a unit."""
     table = _ext.BINARY_TABLE
-    assert list(vn.BINARY_FIELDS) == [name for _, _, _, name, _ in table]
-    values = {}
-    for _, _, count, name, is_integer in table:
-        assert len(vn.BINARY_FIELDS[name]) == (1 if is_integer else count)
-        values[name] = 7 if is_integer else np.full(count, 0.5)
+    assert list(vn.BINARY_FIELDS) == [name for _, _, _, name, _, _ in table]
+    values: dict[str, object] = {}
+    for _, _, count, name, kinds, entries in table:
+        assert len(vn.BINARY_FIELDS[name]) == count == len(kinds)
+        if entries is not None:
+            assert len(vn.BINARY_ENTRIES[entries[0]]) == len(entries[1])
+            values[name] = [[] if j == entries[2] else 1 for j in range(count)]
+        else:
+            values[name] = 7 if kinds == "u" else [1] * count
     log = vn.read(vn.format_binary(values))
-    row = log.messages["binary"]
+    (kind,) = (k for k in log.messages if "/" not in k)
+    assert sum(k.startswith(f"{kind}/") for k in log.messages) == 6  # SatInfo, RawMeas of 3
+    row = log.messages[kind]
     cells = sum(len(cols) for cols in vn.BINARY_FIELDS.values()) + len(_ext.ROW_TAIL)
     assert row.dtype.itemsize == 8 * cells and row.dtype.names[-2:] == _ext.ROW_TAIL
+    assert len(log.fields[kind]) == cells - len(_ext.ROW_TAIL)
+    assert len(set(row.dtype.names)) == cells  # collisions resolved
     assert len(log.rejected) == 0
 
 
@@ -591,8 +601,9 @@ def test_replies_from_a_live_stream() -> None:
     records = list(vn.iter_messages(io.BytesIO(text.encode()), chunk_size=5))
     assert [(r.name, r.values) for r in records] == [
         ("ERR", {"code": 9, "meaning": "unauthorized access"}),
-        ("WRG75", {"value1": 2.0, "value2": 4.0, "value3": 1.0, "value4": 41.0}),
+        ("WRG75", {"count": 4, "value1": 2.0, "value2": 4.0, "value3": 1.0, "value4": 41.0}),
     ]
+    assert records[1].fields == (("count", "1"), *((f"value{k}", "") for k in range(1, 5)))
 
 
 def _mixed_stream(repeat: int) -> bytes:
@@ -785,7 +796,7 @@ def test_to_pandas_names_columns_with_units_and_keeps_integers() -> None:
     assert list(plain.columns) == ["line", "offset", *(f for f, _ in log.fields[kind])]
 
 
-def test_record_fields_of_a_live_record_are_those_of_read() -> None:
+def test_fields_of_a_live_record_are_those_of_read() -> None:
     """What a live record's values are in, named as vn.read names that kind's fields."""
     ymr = vn.format_ascii("YMR", [1.0, 2.0, 3.0, 0.1, 0.2, 0.3, 0.0, 0.0, -9.8, 0.01, 0.02, 0.03])
     packet = vn.format_binary(
@@ -796,12 +807,13 @@ def test_record_fields_of_a_live_record_are_those_of_read() -> None:
             "attitude.dcm": np.eye(3),
         }
     )
-    data = ymr.encode() + packet + vn.format_ascii("ERR", [3]).encode()
+    data = (ymr + vn.format_ascii("RRG5", [115200])).encode() + packet
+    data += vn.format_ascii("ERR", [3]).encode()
     log = vn.read(data)
     live = [r for r in vn.iter_messages(io.BytesIO(data)) if r.kind != "rejected"]
     assert sorted(r.name for r in live) == sorted(log.messages)
     for rec in live:
-        assert vn.record_fields(rec) == log.fields[rec.name], rec.name
+        assert rec.fields == log.fields[rec.name], rec.name
 
 
 @functools.cache
@@ -1151,3 +1163,376 @@ def test_published_trailers() -> None:
         vn.format_ascii("YPR", values, serial_status=0x10000)
     with pytest.raises(ValueError, match="serial_count"):
         vn.format_ascii("YPR", values, serial_count=-1)
+
+
+# --- the whole binary protocol: every group, extension words, variable fields ---------
+
+
+def _sample(name: str, kinds: str, entries: tuple | None, seed: int) -> list[object]:
+    """Values of a field exact on the wire (floats k/8, integers in range, signed ones
+    negative), the entries of a variable-length field as two of them."""
+
+    def one(kind: str, j: int) -> object:
+        return (j + seed) / 8 - 2 if kind == "f" else -1 - j - seed if kind == "s" else j + seed
+
+    values: list[object] = [one(c, j) for j, c in enumerate(kinds)]
+    if entries is not None:
+        values[entries[2]] = [[one(c, j + e) for j, c in enumerate(entries[1])] for e in (1, 2)]
+    return values
+
+
+_GROUPS = ("common", "time", "imu", "gnss1", "attitude", "ins", "gnss2", "gnss3")
+
+
+@pytest.mark.parametrize("group", _GROUPS)
+def test_every_field_of_a_group_round_trips(group: str) -> None:
+    """All the fields of one group in one packet, from the documented layouts: every
+    column comes back exactly, with its unit, and the entries in their own kind."""
+    fields = {
+        name: _sample(name, kinds, entries, k)
+        for k, (_, _, _, name, kinds, entries) in enumerate(_ext.BINARY_TABLE)
+        if name.startswith(f"{group}.")
+    }
+    log = vn.read(vn.format_binary(fields))
+    assert len(log.rejected) == 0
+    (kind,) = (k for k in log.messages if "/" not in k)
+    assert kind.split(".")[0] == group
+    rec = log.messages[kind][0]
+    for name, values in fields.items():
+        entry = _ext.BINARY_TABLE[_ext_index(name)][5]
+        for j, (column, unit) in enumerate(vn.BINARY_FIELDS[name]):
+            assert (column, unit) in log.fields[kind]
+            want = len(values[j]) if entry is not None and j == entry[2] else values[j]
+            if name == "attitude.dcm":  # written row by row as given, read row-major
+                want = values[j]
+            assert rec[column] == want, (name, column)
+        if entry is not None:
+            rows = log.messages[f"{kind}/{name.replace('.', '_')}"]
+            assert [list(r)[:-2] for r in rows.tolist()] == values[entry[2]]
+            assert set(rows["offset"]) == {0} and set(rows["line"]) == {1}
+
+
+def _ext_index(name: str) -> int:
+    return [entry[3] for entry in _ext.BINARY_TABLE].index(name)
+
+
+def test_binary_kinds_are_named_by_header() -> None:
+    """The same header bytes give the same kind: groups in wire order with their field
+    words, an extension word after a dot, GNSS3 (second group byte) last."""
+    packet = vn.format_binary({"gnss3.tow": 10**12, "gnss1.status": 5, "time.gps_week": 2165})
+    assert packet[:11].hex() == "fa8a100800008002000200"  # little-endian words
+    log = vn.read(packet + packet)
+    assert list(log.messages) == ["time.0008+gnss1.8000.0002+gnss3.0002"]
+    rec = log.messages["time.0008+gnss1.8000.0002+gnss3.0002"]
+    assert rec["gnss3_tow"].tolist() == [10**12] * 2 and rec["gnss1_status"].tolist() == [5, 5]
+    assert rec["gps_week"].tolist() == [2165, 2165]
+    records = list(vn.iter_messages(io.BytesIO(packet)))
+    assert [(r.kind, r.name) for r in records] == [
+        ("binary", "time.0008+gnss1.8000.0002+gnss3.0002")
+    ]
+    assert records[0].values == {"gps_week": 2165, "gnss1_status": 5, "gnss3_tow": 10**12}
+
+
+def test_colliding_columns_take_their_group_prefix() -> None:
+    """The first field in wire order keeps a name; later ones take their group's."""
+    log = vn.read(
+        vn.format_binary(
+            {
+                "common.time_startup": 1,
+                "time.time_startup": 2,
+                "common.position": [48.0, 9.0, 300.0],
+                "ins.pos_lla": [48.5, 9.5, 301.0],
+                "imu.accel": [1.0, 2.0, 3.0],
+                "common.accel": [4.0, 5.0, 6.0],
+            }
+        )
+    )
+    (rec,) = log.messages["common.0141+time.0001+imu.0200+ins.0002"]
+    assert (rec["time_startup"], rec["time_time_startup"]) == (1, 2)
+    assert (rec["latitude"], rec["ins_latitude"]) == (48.0, 48.5)
+    assert (rec["accel_x"], rec["imu_accel_x"]) == (4.0, 1.0)  # common comes first
+
+
+def test_variable_length_fields_are_walked_per_packet() -> None:
+    """SatInfo of 0..4 satellites in packets of one header: each packet's length found
+    by walking the count, the field after it decoded where it falls, one entry row per
+    satellite joined to its packet by offset and line; a logger's text between them."""
+    packets = []
+    for n in range(5):
+        sats = [(2, 10 + s, 0x1D, 40 - s, 7, 45 - 20 * s, -170 + 90 * s) for s in range(n)]
+        packets.append(
+            vn.format_binary({"gnss2.sat_info": [sats], "gnss2.status": 0x100 + n}) + b"\n"
+        )
+        packets.append(f"logger: {n} satellites\r\n".encode())
+    data = b"".join(packets)
+    log = vn.read(data)
+    head = log.messages["gnss2.c000.0002"]
+    sats = log.messages["gnss2.c000.0002/gnss2_sat_info"]
+    assert head["gnss2_sat_count"].tolist() == [0, 1, 2, 3, 4]
+    assert head["gnss2_status"].tolist() == [0x100, 0x101, 0x102, 0x103, 0x104]
+    assert len(sats) == 10 and sats["azimuth"].tolist()[-4:] == [-170, -80, 10, 100]
+    assert sats["elevation"].tolist()[-4:] == [45, 25, 5, -15]
+    joined = dict(zip(head["offset"].tolist(), head["gnss2_sat_count"].tolist(), strict=True))
+    assert Counter(sats["offset"].tolist()) == {o: c for o, c in joined.items() if c}
+    assert set(log.rejected["reason"]) == {"garbage"}  # the logger's text, not the packets
+    assert log.rejected["length"].sum() + sum(len(p) - 1 for p in packets[::2]) == len(data)
+    for chunk in (1, 7, 64):  # the same events whatever the stream's chunks
+        records = [r for r in vn.iter_messages(io.BytesIO(data), chunk_size=chunk)]
+        assert [r.values.get("gnss2_sat_count") for r in records if r.kind == "binary"] == [
+            0,
+            1,
+            2,
+            3,
+            4,
+        ]
+        assert records[-2].values["gnss2_sat_info"][3]["azimuth"] == 100
+
+
+def test_fields_no_source_settles_stay_unknown() -> None:
+    """Time bit 10 (1 byte in UM001, absent from PL and the SDK) and an extension word
+    of the common group: the packet is reported, never guessed; the next one is read."""
+    good = vn.format_binary({"time.gps_week": 2165})
+
+    def packet(header: bytes, payload: int) -> bytes:
+        body = header[1:] + bytes(payload)
+        return header[:1] + body + _ext.crc16(body).to_bytes(2, "big")
+
+    time10 = packet(bytes.fromhex("fa020004"), 1)
+    common_ext = packet(bytes.fromhex("fa0100800100"), 8)
+    log = vn.read(time10 + good + common_ext + good)
+    assert log.messages["time.0008"]["gps_week"].tolist() == [2165, 2165]
+    assert list(log.rejected["reason"]) == ["unknown message or register"] * 2
+    assert log.rejected["offset"].tolist() == [0, len(time10) + len(good)]
+
+
+def test_format_binary_rejects_values_out_of_their_types() -> None:
+    with pytest.raises(ValueError, match="signed integer"):
+        vn.format_binary({"gnss1.time_info": [1, 2**63]})
+    with pytest.raises(ValueError, match="out of its field's range"):
+        vn.format_binary({"gnss1.time_info": [1, -129]})  # i8
+    with pytest.raises(ValueError, match="out of its field's range"):
+        vn.format_binary({"time.time_utc": [24, 256, 1, 0, 0, 0, 0]})  # u8 month
+    with pytest.raises(ValueError, match="entries as a list"):
+        vn.format_binary({"gnss1.raw_meas": [1.0, 2165]})
+    with pytest.raises(ValueError, match=r"an entry of gnss1\.sat_info takes 7 values"):
+        vn.format_binary({"gnss1.sat_info": [[(1, 2, 3)]]})  # 3 values of a satellite's 7
+    with pytest.raises(ValueError, match="out of its field's range"):  # the SDK's 35 at most
+        vn.format_binary({"gnss1.sat_info": [[(0, 1, 0, 40, 7, 10, 20)] * 36]})
+
+
+def _group_packets(n: int, seed: int) -> list[bytes]:
+    """Packets of Time, IMU, GNSS1 (SatInfo, RawMeas), Attitude, INS and GNSS3 fields."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(n):
+        sats = [tuple(int(v) for v in rng.integers(0, 100, 7)) for _ in range(k % 4)]
+        raw = [(1, 5, 0, 3, -7, 40, 9, 2.1e7 + k, -1.1e8, -1234.5)] * (k % 3)
+        choice = k % 3
+        if choice == 0:
+            fields = {"time.time_startup": k, "imu.uncomp_mag": rng.normal(size=3)}
+        elif choice == 1:
+            fields = {"gnss1.sat_info": [sats], "gnss1.raw_meas": [1.5 * k, 2165, raw]}
+        else:
+            fields = {"ins.pos_lla": rng.normal(size=3), "gnss3.time_info": [k % 8, -18]}
+        out.append(vn.format_binary(fields))
+    return out
+
+
+def test_damaged_packets_of_every_group_lose_only_themselves() -> None:
+    """Bytes flipped, inserted or deleted in packets of the new groups: every untouched
+    packet is read, every byte accounted for, the same on any number of threads."""
+    rng = np.random.default_rng(21)
+    packets = _group_packets(3000, 4)
+    intact = []
+    for k, p in enumerate(packets):
+        if rng.random() < 0.3:
+            b = bytearray(p)
+            at = int(rng.integers(1, len(b)))
+            b[at] ^= int(rng.integers(1, 256))
+            packets[k] = bytes(b)
+            intact.append(False)
+        else:
+            intact.append(True)
+    data = b"".join(packets)
+    log = vn.read(data, threads=1)
+    offsets = np.cumsum([0] + [len(p) for p in packets])[:-1]
+    got = {int(o) for kind, a in log.messages.items() if "/" not in kind for o in a["offset"]}
+    assert {int(o) for o, ok in zip(offsets, intact, strict=True) if ok} <= got
+    accepted = sum(len(a) for k, a in log.messages.items() if "/" not in k)
+    assert accepted >= sum(intact)
+    _same(vn.read(data, threads=2), log)
+
+
+@pytest.mark.parametrize("threads", [2, 3])
+def test_variable_packets_give_the_single_thread_result(
+    threads: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = b"".join(_group_packets(60_000, 5))  # about 3.5 MB
+    one = vn.read(data, threads=1)
+    assert any("/gnss1_raw_meas" in k for k in one.messages)
+    _same(vn.read(data, threads=threads), one)
+    monkeypatch.setattr(vn, "_CHUNK", 999_983)  # chunks that cut packets
+    _same(vn.read(data, threads=threads), one)
+
+
+def _csv_rows(path: Path, k: int) -> tuple[list[str], list[list[str]]]:
+    import csv
+
+    rows = list(csv.reader(path.open()))
+    return rows[0], rows[1 :: max(1, (len(rows) - 1) // k)][:k]
+
+
+def _bits(row: dict[str, str], prefix: str, names: tuple[str, ...]) -> int:
+    return sum(int(row[f"{prefix}::{n}"]) << i for i, n in enumerate(names))
+
+
+_OK = ("timeOk", "dateOk", "utcTimeValid")
+
+
+@pytest.mark.parametrize("export", ["fixedsize-vn310-imu.csv", "static-vn310-imu.csv"])
+def test_vn310_imu_exports_rebuilt(vectornav_dir: Path, export: str) -> None:
+    """Packets rebuilt from rows of the VN-310 exports (Time, IMU, GNSS1, Attitude):
+    the decoded columns equal the export's values, float32 as the wire has them."""
+    header, rows = _csv_rows(vectornav_dir / "vn310-binary-export" / export, 12)
+    # the export's column of each of ours; the export drops units on a few headers
+    ours = {
+        "uncomp_mag": "IMU::UncompMag",
+        "uncomp_accel": "IMU::UncompAccel",
+        "uncomp_rate": "IMU::UncompGyro",
+        "mag": "IMU::Mag",
+        "accel": "IMU::Accel",
+        "rate": "IMU::AngularRate",
+        "dvel": "IMU::DeltaVel",
+        "dtheta": "IMU::DeltaTheta",
+    }
+    for line in rows:
+        row = {h.split(" [")[0]: v for h, v in zip(header, line, strict=True)}
+
+        def vec(name: str, axes: str = "XYZ", row: dict[str, str] = row) -> list[float]:
+            return [float(row[f"{name}::{a}"]) for a in axes]
+
+        q = vec("Att::Quaternion", "wxyz")
+        fields = {
+            "time.time_startup": int(row["Time::TimeStartup"]),
+            "time.gps_tow": int(row["Time::GpsTow"]),
+            "time.gps_week": int(row["Time::GpsWeek"]),
+            "time.time_status": _bits(row, "Time::TimeStatus", _OK),
+            "imu.uncomp_mag": vec("IMU::UncompMag"),
+            "imu.uncomp_accel": vec("IMU::UncompAccel"),
+            "imu.uncomp_gyro": vec("IMU::UncompGyro"),
+            "imu.temperature": [float(row["IMU::Temp"])],
+            "imu.pressure": [float(row["IMU::Pres"])],
+            "imu.delta_theta": [float(row["IMU::DeltaTime"]), *vec("IMU::DeltaTheta")],
+            "imu.delta_vel": vec("IMU::DeltaVel"),
+            "imu.mag": vec("IMU::Mag"),
+            "imu.accel": vec("IMU::Accel"),
+            "imu.angular_rate": vec("IMU::AngularRate"),
+            "gnss1.tow": int(row["GNSS1::Tow"]),
+            "gnss1.week": int(row["GNSS1::Week"]),
+            "gnss1.time_info": [
+                _bits(row, "GNSS1::TimeInfo::Status", _OK),
+                int(row["GNSS1::TimeInfo::LeapSeconds"]),
+            ],
+            "attitude.yaw_pitch_roll": vec("Att::YawPitchRoll", "YPR"),
+            "attitude.quaternion": q[1:] + q[:1],  # the wire is scalar last
+            "attitude.ypr_uncertainty": vec("Att::YprU", "YPR"),
+        }
+        log = vn.read(vn.format_binary(fields))
+        (rec,) = log.messages["time.020d+imu.07fe+gnss1.1006+attitude.0106"]
+        units = dict(log.fields["time.020d+imu.07fe+gnss1.1006+attitude.0106"])
+        assert rec["time_startup"] == int(row["Time::TimeStartup"])
+        assert rec["gps_tow"] == int(row["Time::GpsTow"]) and units["gps_tow"] == "ns"
+        assert rec["gnss1_tow"] == int(row["GNSS1::Tow"]) and units["gnss1_tow"] == "ns"
+        assert rec["gnss1_leap_seconds"] == int(row["GNSS1::TimeInfo::LeapSeconds"])
+        assert [rec["time_status"] >> i & 1 for i in range(3)] == [
+            int(row[f"Time::TimeStatus::{n}"]) for n in _OK
+        ]
+        for column, theirs in ours.items():
+            got = [rec[f"{column}_{a}"] for a in "xyz"]
+            np.testing.assert_array_equal(got, np.float32(vec(theirs)), err_msg=column)
+        assert rec["temperature"] == np.float32(row["IMU::Temp"]) and units["temperature"] == "degC"
+        assert rec["delta_time"] == np.float32(row["IMU::DeltaTime"]) and units["dtheta_x"] == "deg"
+        assert [rec["qx"], rec["qy"], rec["qz"], rec["qw"]] == list(np.float32(q[1:] + q[:1]))
+        assert [rec["yaw_u"], rec["pitch_u"], rec["roll_u"]] == list(
+            np.float32(vec("Att::YprU", "YPR"))
+        )
+
+
+def test_vn310_gnss_export_rebuilt(vectornav_dir: Path) -> None:
+    """Packets rebuilt from the VN-310 GNSS export's rows: Time (UTC, counts), GNSS1 and
+    GNSS2 (SatInfo satellites, RawMeas measurements), INS; the decoded values equal the
+    export's (the exporter splits flag words into bits: put back together here)."""
+    header, rows = _csv_rows(
+        vectornav_dir / "vn310-binary-export" / "dynamicsize-vn310-gnss.csv", 8
+    )
+    rows.append(list(csv_last(vectornav_dir)))
+    for line in rows:
+        row = {h.split(" [")[0]: v for h, v in zip(header, line, strict=True)}
+        fields: dict[str, object] = {
+            "time.time_utc": [
+                int(row[f"Time::TimeUTC::{n}"])
+                for n in ("year", "month", "day", "hour", "min", "sec", "ms")
+            ],
+            "time.sync_in_count": int(row["Time::SyncInCnt"]),
+            "time.sync_out_count": int(row["Time::SyncOutCnt"]),
+            "ins.pos_lla": [
+                float(row[f"INS::PosLla::{n}"]) for n in ("latitude", "longitude", "altitude")
+            ],
+            "ins.pos_ecef": [float(row[f"INS::PosEcef::{a}"]) for a in "XYZ"],
+            "ins.vel_ned": [float(row[f"INS::VelNed::{a}"]) for a in "NED"],
+            "ins.pos_uncertainty": [float(row["INS::PosU"])],
+        }
+        sats: dict[str, list[list[int]]] = {}
+        for g in ("GNSS1", "GNSS2"):
+            cells = [
+                c.split("|") for c in row[f"{g}::SatInfo::Satellites"].strip("[]").split("][") if c
+            ]
+            sats[g] = [
+                [
+                    int(c[0]),
+                    int(c[1]),
+                    sum(int(b) << i for i, b in enumerate(c[2:9])),
+                    *map(int, c[9:]),
+                ]
+                for c in cells
+            ]
+            raw = [
+                c.split("|") for c in row[f"{g}::RawMeas::Satellites"].strip("[]").split("][") if c
+            ]
+            meas = [
+                [
+                    *map(int, c[:6]),
+                    sum(int(b) << i for i, b in enumerate(c[6:15])),
+                    *map(float, c[15:]),
+                ]
+                for c in raw
+            ]
+            fields[f"{g.lower()}.sat_info"] = [sats[g]]
+            fields[f"{g.lower()}.raw_meas"] = [
+                float(row[f"{g}::RawMeas::Tow"]),
+                int(row[f"{g}::RawMeas::Week"]),
+                meas,
+            ]
+            assert len(sats[g]) == int(row[f"{g}::SatInfo::NumSats"])
+            assert len(meas) == int(row[f"{g}::RawMeas::NumSats"])
+        log = vn.read(vn.format_binary(fields))
+        kind = "time.01c0+gnss1.c000.0001+ins.0216+gnss2.c000.0001"
+        (rec,) = log.messages[kind]
+        assert rec["utc_year"] == int(row["Time::TimeUTC::year"])
+        assert rec["utc_ms"] == int(row["Time::TimeUTC::ms"])
+        assert [rec["latitude"], rec["longitude"]] == fields["ins.pos_lla"][:2]  # float64
+        assert rec["gnss1_raw_tow"] == float(row["GNSS1::RawMeas::Tow"])
+        got = log.messages[f"{kind}/gnss2_sat_info"]
+        assert [list(r)[:-2] for r in got.tolist()] == sats["GNSS2"]
+        measured = log.messages[f"{kind}/gnss1_raw_meas"]
+        want = fields["gnss1.raw_meas"][2]
+        assert measured["pseudorange"].tolist() == [m[7] for m in want]  # float64
+        np.testing.assert_array_equal(measured["doppler"], np.float32([m[9] for m in want]))
+
+
+def csv_last(vectornav_dir: Path) -> list[str]:
+    """The GNSS export's last row (the only ones with satellites are at the end)."""
+    import csv
+
+    path = vectornav_dir / "vn310-binary-export" / "dynamicsize-vn310-gnss.csv"
+    return list(csv.reader(path.open()))[-1]

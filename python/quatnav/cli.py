@@ -208,7 +208,7 @@ def convert_live(args: argparse.Namespace) -> None:
                 records,
                 outputs,
                 not args.radians,
-                vn.record_fields(rec),
+                rec.fields,
                 every_field=args.fields is not None,
             )
             if header is None:

@@ -147,8 +147,9 @@ static int reject_to_next_start(qn_vn_stream *s, qn_vn_event *ev, int reason)
 }
 
 /* The length that the header at p implies (as qn_vn_walk_header returns it),
- * remembered for the header last walked: packets of one layout in a row are
- * the common case, and comparing a header is cheaper than walking it. */
+ * remembered for the header last walked when the header fixes it: packets of
+ * one layout in a row are the common case, and comparing a header is cheaper
+ * than walking it. */
 static long packet_length(qn_vn_stream *s, const unsigned char *p, size_t held)
 {
     size_t unused, h;
@@ -156,7 +157,7 @@ static long packet_length(qn_vn_stream *s, const unsigned char *p, size_t held)
     if (s->header_len > 0 && held >= s->header_len && memcmp(p, s->header, s->header_len) == 0)
         return (long)s->packet_len;
     length = qn_vn_walk_header(p, held, -1, -1, &unused);
-    h = length > 0 ? qn_vn_binary_header_length(p) : 0;
+    h = length > 0 && qn_vn_length_is_fixed(p) ? qn_vn_binary_header_length(p) : 0;
     if (h > 0 && h <= sizeof s->header) {
         memcpy(s->header, p, h);
         s->header_len = h;

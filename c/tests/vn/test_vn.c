@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "test_binary.h"
 
 static qn_vn_status parse(const char *s, unsigned flags, qn_vn_ascii *m)
 {
@@ -850,6 +851,7 @@ int main(int argc, char **argv)
     test_tables();
     test_ascii_messages();
     test_binary();
+    test_binary_groups();
     test_corruption();
     test_framing();
     test_remembered_header();
