@@ -46,7 +46,7 @@ static void plan_layout(layout *L, const qn_vn_event *ev, size_t h)
     memcpy(L->header, ev->bytes, h);
     L->header_len = h;
     L->nfields = L->variable = L->nvariable = 0;
-    L->ncells = 0;
+    L->nruns = L->ncells = 0;
     for (j = 0; j < n; j++) {
         const long k = qn_vn_binary_index(at[j].group, at[j].bit);
         qn_vn_slot slots[16];
@@ -56,11 +56,18 @@ static void plan_layout(layout *L, const qn_vn_event *ev, size_t h)
             continue;
         L->fields[L->nfields++] = (int)k;
         m = qn_vn_binary_plan((size_t)k, slots);
-        for (c = 0; c < m; c++) {
-            cell_plan *P = &L->plan[L->ncells++];
-            P->field = (unsigned short)j;
-            P->at = (unsigned short)slots[c].at;
-            P->type = slots[c].type;
+        for (c = 0; c < m; c++, L->ncells++) {
+            cell_run *R = L->nruns ? &L->plan[L->nruns - 1] : NULL;
+            if (R != NULL && R->field == j && R->type == QN_VN_F32 &&
+                slots[c].type == QN_VN_F32 && slots[c].at == R->at + 4u * R->count) {
+                R->count++;
+                continue;
+            }
+            R = &L->plan[L->nruns++];
+            R->field = (unsigned short)j;
+            R->at = (unsigned short)slots[c].at;
+            R->count = 1;
+            R->type = slots[c].type;
         }
         if (fields[k].entries != NULL) {
             L->variable = 1;
@@ -102,7 +109,7 @@ static int add_entries(layout *L, int e, const unsigned char *p, const size_t *b
 static int add_binary(layout *layouts, size_t *nlayouts, const qn_vn_event *ev)
 {
     const unsigned char *p = ev->bytes;
-    size_t l, c, walked[QN_VN_MAX_LOCATED];
+    size_t l, r, c, walked[QN_VN_MAX_LOCATED];
     const size_t *base;
     unsigned char *row;
     layout *L;
@@ -131,10 +138,19 @@ static int add_binary(layout *layouts, size_t *nlayouts, const qn_vn_event *ev)
     if (!rows_room(&L->rows, 8 * L->ncells))
         return 0;
     row = L->rows.p + L->rows.n;
-    for (c = 0; c < L->ncells; c++) {
-        const cell_plan *P = &L->plan[c];
-        const qn_vn_value v = qn_vn_wire_value(P->type, p + base[P->field] + P->at);
-        memcpy(row + 8 * c, &v, 8);
+    for (r = 0; r < L->nruns; r++) {
+        const cell_run *R = &L->plan[r];
+        const unsigned char *at = p + base[R->field] + R->at;
+        if (R->type == QN_VN_F32) {
+            for (c = 0; c < R->count; c++, row += 8) {
+                const qn_vn_value v = qn_vn_wire_value(QN_VN_F32, at + 4 * c);
+                memcpy(row, &v, 8);
+            }
+        } else {
+            const qn_vn_value v = qn_vn_wire_value(R->type, at);
+            memcpy(row, &v, 8);
+            row += 8;
+        }
     }
     L->rows.n += 8 * L->ncells;
     for (e = 0; e < L->nvariable; e++)

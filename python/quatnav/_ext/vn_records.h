@@ -43,16 +43,17 @@ extern const char *const qn_vn_trailer_cells[ASCII_TRAILER_CELLS];
 typedef struct {
     unsigned short field; /* the located field (index among the packet's fields) */
     unsigned short at;    /* offset from that field's first byte */
+    unsigned short count; /* values of type one after another from there (> 1: float32) */
     qn_vn_wire_type type;
-} cell_plan;
+} cell_run;
 typedef struct {
     unsigned char header[MAX_HEADER];
     size_t header_len;
     int fields[QN_VN_MAX_LOCATED], nfields; /* decodable fields: indices into the core's table */
     size_t base[QN_VN_MAX_LOCATED];         /* each located field's offset (fixed layouts) */
     int variable;
-    cell_plan plan[MAX_CELLS];
-    size_t ncells; /* values of a row */
+    cell_run plan[MAX_CELLS]; /* the row's values, as runs of consecutive float32 values */
+    size_t nruns, ncells;     /* runs of the plan, values of a row */
     int entries_of[MAX_VARIABLE], nvariable; /* located index of each variable-length field */
     int entry_field[MAX_VARIABLE];           /* its index into the core's table */
     rows rows, entries[MAX_VARIABLE];
