@@ -11,6 +11,7 @@ import functools
 import io
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -1389,6 +1390,70 @@ def _bits(row: dict[str, str], prefix: str, names: tuple[str, ...]) -> int:
 _OK = ("timeOk", "dateOk", "utcTimeValid")
 
 
+def _vec(row: dict[str, str], name: str, axes: str = "XYZ") -> list[float]:
+    return [float(row[f"{name}::{a}"]) for a in axes]
+
+
+def _vn310_imu_fields(row: dict[str, str]) -> dict[str, Any]:
+    """The fields of the packet a row of a VN-310 IMU export was decoded from."""
+    q = _vec(row, "Att::Quaternion", "wxyz")
+    return {
+        "time.time_startup": int(row["Time::TimeStartup"]),
+        "time.gps_tow": int(row["Time::GpsTow"]),
+        "time.gps_week": int(row["Time::GpsWeek"]),
+        "time.time_status": _bits(row, "Time::TimeStatus", _OK),
+        "imu.uncomp_mag": _vec(row, "IMU::UncompMag"),
+        "imu.uncomp_accel": _vec(row, "IMU::UncompAccel"),
+        "imu.uncomp_gyro": _vec(row, "IMU::UncompGyro"),
+        "imu.temperature": [float(row["IMU::Temp"])],
+        "imu.pressure": [float(row["IMU::Pres"])],
+        "imu.delta_theta": [float(row["IMU::DeltaTime"]), *_vec(row, "IMU::DeltaTheta")],
+        "imu.delta_vel": _vec(row, "IMU::DeltaVel"),
+        "imu.mag": _vec(row, "IMU::Mag"),
+        "imu.accel": _vec(row, "IMU::Accel"),
+        "imu.angular_rate": _vec(row, "IMU::AngularRate"),
+        "gnss1.tow": int(row["GNSS1::Tow"]),
+        "gnss1.week": int(row["GNSS1::Week"]),
+        "gnss1.time_info": [
+            _bits(row, "GNSS1::TimeInfo::Status", _OK),
+            int(row["GNSS1::TimeInfo::LeapSeconds"]),
+        ],
+        "attitude.yaw_pitch_roll": _vec(row, "Att::YawPitchRoll", "YPR"),
+        "attitude.quaternion": q[1:] + q[:1],  # the wire is scalar last
+        "attitude.ypr_uncertainty": _vec(row, "Att::YprU", "YPR"),
+    }
+
+
+def test_vn310_export_rebuilt_with_logger_text_between(vectornav_dir: Path) -> None:
+    """Every row of the static VN-310 export as the packet it came from, each after a
+    logger's own timestamp text: every packet comes back with the export's times (20 Hz),
+    the text as garbage, the same on any threads and in 7-byte reads."""
+    import csv
+
+    with (vectornav_dir / "vn310-binary-export" / "static-vn310-imu.csv").open() as f:
+        header, *lines = list(csv.reader(f))
+    rows = [{h.split(" [")[0]: v for h, v in zip(header, line, strict=True)} for line in lines]
+    texts = [f"{k * 0.05:10.3f} rx: ".encode() for k in range(len(rows))]
+    packets = [vn.format_binary(_vn310_imu_fields(r)) for r in rows]
+    data = b"".join(t + p for t, p in zip(texts, packets, strict=True))
+    kind = "time.020d+imu.07fe+gnss1.1006+attitude.0106"
+    log = vn.read(data)
+    assert list(log.messages) == [kind] and len(log.messages[kind]) == len(rows) == 690
+    got = log.messages[kind]
+    assert got["time_startup"].tolist() == [int(r["Time::TimeStartup"]) for r in rows]
+    np.testing.assert_array_equal(
+        got["yaw"], np.float32([float(r["Att::YawPitchRoll::Y"]) for r in rows])
+    )
+    assert set(log.rejected["reason"]) == {"garbage"}
+    assert log.rejected["length"].tolist() == [len(t) for t in texts]
+    assert log.time(kind).rate == pytest.approx(20.0)
+    for threads in (2, 3):
+        _same(vn.read(data, threads=threads), log)
+    with io.BytesIO(data) as stream:
+        events = list(vn.iter_messages(stream, chunk_size=7))
+    assert [e.name for e in events if e.kind == "binary"] == [kind] * len(rows)
+
+
 @pytest.mark.parametrize("export", ["fixedsize-vn310-imu.csv", "static-vn310-imu.csv"])
 def test_vn310_imu_exports_rebuilt(vectornav_dir: Path, export: str) -> None:
     """Packets rebuilt from rows of the VN-310 exports (Time, IMU, GNSS1, Attitude):
@@ -1409,34 +1474,10 @@ def test_vn310_imu_exports_rebuilt(vectornav_dir: Path, export: str) -> None:
         row = {h.split(" [")[0]: v for h, v in zip(header, line, strict=True)}
 
         def vec(name: str, axes: str = "XYZ", row: dict[str, str] = row) -> list[float]:
-            return [float(row[f"{name}::{a}"]) for a in axes]
+            return _vec(row, name, axes)
 
         q = vec("Att::Quaternion", "wxyz")
-        fields = {
-            "time.time_startup": int(row["Time::TimeStartup"]),
-            "time.gps_tow": int(row["Time::GpsTow"]),
-            "time.gps_week": int(row["Time::GpsWeek"]),
-            "time.time_status": _bits(row, "Time::TimeStatus", _OK),
-            "imu.uncomp_mag": vec("IMU::UncompMag"),
-            "imu.uncomp_accel": vec("IMU::UncompAccel"),
-            "imu.uncomp_gyro": vec("IMU::UncompGyro"),
-            "imu.temperature": [float(row["IMU::Temp"])],
-            "imu.pressure": [float(row["IMU::Pres"])],
-            "imu.delta_theta": [float(row["IMU::DeltaTime"]), *vec("IMU::DeltaTheta")],
-            "imu.delta_vel": vec("IMU::DeltaVel"),
-            "imu.mag": vec("IMU::Mag"),
-            "imu.accel": vec("IMU::Accel"),
-            "imu.angular_rate": vec("IMU::AngularRate"),
-            "gnss1.tow": int(row["GNSS1::Tow"]),
-            "gnss1.week": int(row["GNSS1::Week"]),
-            "gnss1.time_info": [
-                _bits(row, "GNSS1::TimeInfo::Status", _OK),
-                int(row["GNSS1::TimeInfo::LeapSeconds"]),
-            ],
-            "attitude.yaw_pitch_roll": vec("Att::YawPitchRoll", "YPR"),
-            "attitude.quaternion": q[1:] + q[:1],  # the wire is scalar last
-            "attitude.ypr_uncertainty": vec("Att::YprU", "YPR"),
-        }
+        fields = _vn310_imu_fields(row)
         log = vn.read(vn.format_binary(fields))
         (rec,) = log.messages["time.020d+imu.07fe+gnss1.1006+attitude.0106"]
         units = dict(log.fields["time.020d+imu.07fe+gnss1.1006+attitude.0106"])
