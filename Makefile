@@ -55,7 +55,7 @@ $(BUILD)/test_attitude: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h 
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
 
-$(BUILD)/test_vn: c/tests/vn/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
+$(BUILD)/test_vn: c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/vn/test_vn.c $(VN_SRC) c/src/attitude/attitude.c -lm -o $@
 
@@ -70,7 +70,7 @@ $(BUILD)/test_attitude_scalar: c/tests/attitude/test_attitude.c $(wildcard c/tes
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
 
-$(BUILD)/test_vn_portable: c/tests/vn/test_vn.c $(wildcard c/tests/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
+$(BUILD)/test_vn_portable: c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/vn/test_vn.c $(VN_SRC) c/src/attitude/attitude.c -lm -o $@
 
