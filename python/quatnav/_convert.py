@@ -15,6 +15,8 @@ has one, else from its DCM, else from its yaw, pitch and roll.
 from __future__ import annotations
 
 import os
+import stat
+from collections import Counter
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NamedTuple
@@ -26,9 +28,13 @@ from . import _attitude, vn
 __all__ = [
     "EVERY_FIELD",
     "OUTPUTS",
+    "SUFFIXES",
     "LogSummary",
     "UsageError",
     "attitude_of",
+    "check_input",
+    "check_output",
+    "check_records",
     "choose",
     "convert",
     "has_attitude",
@@ -54,6 +60,8 @@ DCM = _names("attitude.dcm")
 RATE = _names("common.angular_rate")
 #: What a conversion can write (``--to`` of ``quatnav convert``).
 OUTPUTS = ("ypr", "quat", "dcm", "rate")
+#: The output types of a conversion, by suffix.
+SUFFIXES = (".csv", ".npz", ".parquet")
 #: ``--fields`` of ``quatnav convert``: every decoded field of the kind, named with its unit.
 EVERY_FIELD = "all"
 
@@ -142,7 +150,11 @@ def choose(log: vn.Log, message: str | None) -> str:
         raise UsageError(f"no {message} records (the log has: {', '.join(kinds) or 'none'})")
     with_attitude = [k for k in kinds if has_attitude(log.messages[k]) and len(log.messages[k])]
     if not with_attitude:
-        raise UsageError("no VectorNav records with attitude in the input")
+        counts = ", ".join(f"{k} ({len(log.messages[k])} records)" for k in kinds) or "none"
+        raise UsageError(
+            "no VectorNav records with attitude (a quaternion, DCM or yaw, pitch and roll) "
+            f"in the input; the log has: {counts}"
+        )
     return max(with_attitude, key=lambda k: len(log.messages[k]))
 
 
@@ -289,21 +301,151 @@ def _write(cols: dict[str, np.ndarray], out: Path) -> None:
         raise UsageError(f"unknown output type {out.suffix!r}: use .csv, .npz or .parquet")
 
 
+def _what(mode: int) -> str | None:
+    """What a file that is not a regular file is, for a message; None for a regular file."""
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return None if stat.S_ISREG(mode) else "not a regular file"
+
+
+def check_input(path: str | os.PathLike[str]) -> None:
+    """Raise a `UsageError` naming why ``path`` is not a log file that can be read.
+
+    A log is a regular, non-empty, readable file. A FIFO or a character device is
+    refused rather than read as a stream: a live sensor is read with
+    ``quatnav convert --port``, which knows its baud rate and when to stop.
+
+    Examples
+    --------
+    >>> check_input("/")
+    Traceback (most recent call last):
+    ...
+    quatnav._convert.UsageError: cannot read '/': it is a folder, not a log file
+    """
+    name = repr(str(path))
+    try:
+        mode, size = (st := os.stat(path)).st_mode, st.st_size
+    except FileNotFoundError:
+        broken = os.path.islink(path)
+        raise UsageError(
+            f"cannot read {name}: "
+            + ("a symbolic link to a missing file" if broken else "no such file")
+        ) from None
+    except NotADirectoryError:
+        raise UsageError(f"cannot read {name}: a part of its path is not a folder") from None
+    except OSError as e:
+        raise UsageError(f"cannot read {name}: {(e.strerror or str(e)).lower()}") from e
+    what = _what(mode)
+    if what is not None:
+        hint = "; a serial port is read with convert --port" if what != "a folder" else ""
+        raise UsageError(f"cannot read {name}: it is {what}, not a log file{hint}")
+    if size == 0:
+        raise UsageError(f"{name} is empty")
+    try:
+        open(path, "rb").close()
+    except OSError as e:
+        raise UsageError(f"cannot read {name}: {(e.strerror or str(e)).lower()}") from e
+
+
+# reasons of bytes that were never a VectorNav message, not a damaged one
+_NOT_VECTORNAV = ("garbage", "foreign sentence")
+
+
+def check_records(log: vn.Log, path: str | os.PathLike[str]) -> None:
+    """Raise a `UsageError` when ``log`` (read from ``path``) has no accepted record.
+
+    The message tells a file that holds no VectorNav output at all from one whose
+    VectorNav messages were all rejected: then it gives the rejected runs and bytes
+    and the commonest reason.
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> check_records(vn.read(b"$VNYPR,1,2,3*00\\r\\n" * 3), "bad.log")
+    Traceback (most recent call last):
+    ...
+    quatnav._convert.UsageError: every VectorNav message of 'bad.log' was rejected: \
+3 runs, 51 bytes; commonest reason: bad checksum (3 runs)
+    """
+    if any(len(records) for records in log.messages.values()):
+        return
+    name = repr(str(path))
+    if log.size == 0:
+        raise UsageError(f"{name} is empty")
+    reasons = Counter(str(r) for r in log.rejected["reason"])
+    damaged = Counter({r: n for r, n in reasons.items() if r not in _NOT_VECTORNAV})
+    if not damaged:
+        raise UsageError(
+            f"no VectorNav records in {name}: its {log.size} bytes are "
+            + " and ".join(sorted(reasons) or ["unaccounted for"])
+        )
+    reason, runs = damaged.most_common(1)[0]
+    hint = "; --allow-no-checksum accepts them" if reason.startswith("checksum off") else ""
+    raise UsageError(
+        f"every VectorNav message of {name} was rejected: {len(log.rejected)} runs, "
+        f"{int(log.rejected['length'].sum())} bytes; commonest reason: {reason} ({runs} runs)"
+        + hint
+    )
+
+
+def check_output(path: str | os.PathLike[str], suffixes: Sequence[str] | None) -> None:
+    """Raise a `UsageError` naming why a file cannot be written at ``path``.
+
+    Checked before any input is read: the folder exists and can be written in, the
+    path is not a folder or an unwritable file, and its suffix is one of
+    ``suffixes`` (any suffix when None).
+
+    Examples
+    --------
+    >>> check_output("/no/such/folder/out.csv", SUFFIXES)
+    Traceback (most recent call last):
+    ...
+    quatnav._convert.UsageError: cannot write '/no/such/folder/out.csv': \
+the folder '/no/such/folder' does not exist
+    >>> check_output("out.xlsx", SUFFIXES)
+    Traceback (most recent call last):
+    ...
+    quatnav._convert.UsageError: unknown output type '.xlsx': use .csv, .npz or .parquet
+    """
+    p = Path(path)
+    name = repr(str(path))
+    if p.is_dir():
+        raise UsageError(f"cannot write {name}: it is a folder")
+    if suffixes is not None and p.suffix.lower() not in suffixes:
+        known = ", ".join(suffixes[:-1]) + f" or {suffixes[-1]}"
+        raise UsageError(f"unknown output type {p.suffix or '(none)'!r}: use {known}")
+    folder = p.parent
+    if not folder.exists():
+        raise UsageError(f"cannot write {name}: the folder {str(folder)!r} does not exist")
+    if not folder.is_dir():
+        raise UsageError(f"cannot write {name}: {str(folder)!r} is not a folder")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise UsageError(f"cannot write {name}: permission denied")
+    if not p.exists() and not os.access(folder, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {name}: permission denied in {str(folder)!r}")
+
+
 def read_log(
     path: str | os.PathLike[str],
     allow_no_checksum: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
 ) -> vn.Log:
-    """`vn.read` of a file, with a missing, unreadable or empty file as a `UsageError`."""
-    p = Path(path)
-    if not p.is_file():
-        raise UsageError(f"cannot read {str(path)!r}: no such file")
+    """`vn.read` of a file; a file that is no log (`check_input`) or has no accepted
+    record (`check_records`) is a `UsageError` that says which."""
+    check_input(path)
     try:
-        log = vn.read(p, allow_no_checksum=allow_no_checksum, progress=progress)
+        log = vn.read(Path(path), allow_no_checksum=allow_no_checksum, progress=progress)
     except OSError as e:
-        raise UsageError(f"cannot read {str(path)!r}: {e.strerror or e}") from e
-    if log.size == 0:
-        raise UsageError(f"{str(path)!r} is empty")
+        raise UsageError(f"cannot read {str(path)!r}: {(e.strerror or str(e)).lower()}") from e
+    check_records(log, path)
     return log
 
 

@@ -4,8 +4,9 @@
 fields); ``quatnav convert LOG -o OUT`` writes its attitude as CSV, NPZ or Parquet
 (``--message KIND --fields all``: every field of a kind); ``quatnav plot LOG -o
 OUT.png`` draws yaw, pitch, roll and the angular rates against time; ``quatnav
-simulate -o LOG`` writes a realistic recording. A missing, empty or unreadable input,
-or a bad argument, prints one line and exits with status 2.
+simulate -o LOG`` writes a realistic recording. Every failure (an input that is no
+log, a log without usable records, an output that cannot be written, an argument that
+cannot be satisfied) prints one line naming its cause and exits with status 2.
 
 ``quatnav convert --port /dev/ttyUSB0 --baud 115200 -o -`` streams converted rows
 from a live sensor; ``quatnav demo`` runs all of it on a simulated recording.
@@ -15,9 +16,10 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -25,8 +27,11 @@ from . import vn
 from ._convert import (
     OUTPUTS,
     RATE,
+    SUFFIXES,
     YPR,
     UsageError,
+    check_input,
+    check_output,
     choose,
     convert,
     has_attitude,
@@ -253,12 +258,8 @@ def cmd_convert(args: argparse.Namespace) -> None:
     )
 
 
-def cmd_plot(args: argparse.Namespace) -> None:
-    log = read_log(args.log, args.allow_no_checksum)
-    message = choose(log, args.message)
-    records = log.messages[message]
-    if not (args.rate > 0):
-        raise UsageError("--rate must be positive")
+def _pyplot() -> Any:
+    """matplotlib's pyplot on the Agg backend (files, no window)."""
     try:
         import matplotlib
 
@@ -266,6 +267,31 @@ def cmd_plot(args: argparse.Namespace) -> None:
         import matplotlib.pyplot as plt
     except ImportError as e:
         raise UsageError("plot needs matplotlib (pip install quatnav[io])") from e
+    return plt
+
+
+def _positive(option: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0):
+        raise UsageError(f"{option} must be a positive number, not {value!r}")
+
+
+def check_plot(args: argparse.Namespace) -> None:
+    _positive("--rate", args.rate)
+    check_input(args.log)
+    plt = _pyplot()
+    figure = plt.figure()
+    try:
+        formats = sorted(f".{f}" for f in figure.canvas.get_supported_filetypes())
+    finally:
+        plt.close(figure)
+    check_output(args.output, formats)
+
+
+def cmd_plot(args: argparse.Namespace) -> None:
+    log = read_log(args.log, args.allow_no_checksum)
+    message = choose(log, args.message)
+    records = log.messages[message]
+    plt = _pyplot()
     cols = table(records, ["ypr"], degrees=True)
     names = records.dtype.names or ()
     time = log.time(message)
@@ -303,24 +329,40 @@ def cmd_plot(args: argparse.Namespace) -> None:
     print(f"{args.output}: {len(records)} {message} records plotted", file=sys.stderr)
 
 
+def check_simulate(args: argparse.Namespace) -> None:
+    from . import simulate
+
+    if not args.binary and args.message not in ("YMR", "QMR"):
+        raise UsageError(f"--message must be YMR or QMR, not {args.message!r}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be zero or positive, not {args.seed}")
+    try:
+        simulate.check_size(args.duration, args.rate)
+    except ValueError as e:
+        raise UsageError(str(e)) from e
+    check_output(args.output, None)
+
+
 def cmd_simulate(args: argparse.Namespace) -> None:
     from . import simulate
 
-    if not (args.rate > 0 and args.duration > 0):
-        raise UsageError("--rate and --duration must be positive")
     if args.binary:
         data = simulate.binary_recording(args.duration, args.rate, seed=args.seed)
         what = f"binary packets ({', '.join(f.split('.')[1] for f in simulate.BINARY_OUTPUT)})"
-    elif args.message in ("YMR", "QMR"):
+    else:
         data = simulate.recording(args.duration, args.rate, args.message, seed=args.seed).encode()
         what = f"$VN{args.message} records"
-    else:
-        raise UsageError("--message must be YMR or QMR")
     try:
         Path(args.output).write_bytes(data)
     except OSError as e:
         raise UsageError(f"cannot write {args.output!r}: {e.strerror or e}") from e
     print(f"{args.output}: {round(args.duration * args.rate)} {what}", file=sys.stderr)
+
+
+def check_demo(args: argparse.Namespace) -> None:
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"cannot write in {args.output!r}: it is a file, not a folder")
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
@@ -339,12 +381,48 @@ def cmd_demo(args: argparse.Namespace) -> None:
     ]
     for step in steps:
         print("$ quatnav " + " ".join(step), flush=True)
-        sub = parser().parse_args(step)
-        sub.run(sub)
+        run(parser().parse_args(step))
+
+
+def check_info(args: argparse.Namespace) -> None:
+    check_input(args.log)
+
+
+def check_convert(args: argparse.Namespace) -> None:
+    """convert's arguments, and its input and output, before anything is read."""
+    if args.port is None:
+        if args.log is None:
+            raise UsageError("give a LOG file, or --port for a live sensor")
+        check_input(args.log)
+        check_output(args.output, SUFFIXES)
+        return
+    if args.log is not None:
+        raise UsageError(f"give a LOG file or --port, not both ({args.log!r}, {args.port!r})")
+    if args.baud <= 0:
+        raise UsageError(f"--baud must be positive, not {args.baud}")
+    if args.count is not None and args.count <= 0:
+        raise UsageError(f"--count must be positive, not {args.count}")
+    if args.idle is not None:
+        _positive("--idle", args.idle)
+    if args.output != "-":
+        check_output(args.output, None)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Check a subcommand's arguments, input and output, then run it."""
+    args.check(args)
+    args.run(args)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose errors are the command line's others: one line, exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see {self.prog} --help)")
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="quatnav", description=__doc__.split("\n")[0])
+    p = _Parser(prog="quatnav", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
     info = sub.add_parser(
         "info", help="per kind: records, sample rate, time span, fields; rejected runs"
@@ -355,7 +433,7 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="accept messages sent with checksums off (*XX)",
     )
-    info.set_defaults(run=cmd_info)
+    info.set_defaults(run=cmd_info, check=check_info)
     conv = sub.add_parser("convert", help="write a log's attitude as CSV, NPZ or Parquet")
     conv.add_argument("log", nargs="?", help="the log file (or --port)")
     conv.add_argument("-o", "--output", required=True, help="OUT.csv, OUT.npz or OUT.parquet")
@@ -386,7 +464,7 @@ def parser() -> argparse.ArgumentParser:
     conv.add_argument("--baud", type=int, default=115200, help="with --port (default 115200)")
     conv.add_argument("--count", type=int, help="with --port: stop after this many records")
     conv.add_argument("--idle", type=float, help="with --port: stop after this many silent seconds")
-    conv.set_defaults(run=cmd_convert)
+    conv.set_defaults(run=cmd_convert, check=check_convert)
     plot = sub.add_parser("plot", help="yaw, pitch, roll and angular rates against time, as PNG")
     plot.add_argument("log")
     plot.add_argument("-o", "--output", required=True, help="OUT.png (or .pdf, .svg)")
@@ -398,7 +476,7 @@ def parser() -> argparse.ArgumentParser:
     )
     plot.add_argument("--message", help="the message kind to plot (default: most records)")
     plot.add_argument("--allow-no-checksum", action="store_true")
-    plot.set_defaults(run=cmd_plot)
+    plot.set_defaults(run=cmd_plot, check=check_plot)
     sim = sub.add_parser("simulate", help="write a realistic recording of a sensor in motion")
     sim.add_argument("-o", "--output", required=True)
     sim.add_argument("--message", default="YMR", help="YMR (default) or QMR")
@@ -410,26 +488,29 @@ def parser() -> argparse.ArgumentParser:
     sim.add_argument("--rate", type=float, default=50.0, help="output rate in Hz (default 50)")
     sim.add_argument("--duration", type=float, default=60.0, help="seconds (default 60)")
     sim.add_argument("--seed", type=int, default=1, help="of the sensor noise (default 1)")
-    sim.set_defaults(run=cmd_simulate)
+    sim.set_defaults(run=cmd_simulate, check=check_simulate)
     demo = sub.add_parser("demo", help="simulate a recording, then info, convert and plot it")
     demo.add_argument(
         "-o", "--output", default="quatnav-demo", help="folder (default quatnav-demo)"
     )
-    demo.set_defaults(run=cmd_demo)
+    demo.set_defaults(run=cmd_demo, check=check_demo)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, or 2 for a usage error)."""
-    args = parser().parse_args(argv)
     try:
+        args = parser().parse_args(argv)
         try:
             get_num_threads()
         except ValueError as e:  # a bad QUATNAV_NUM_THREADS
             raise UsageError(str(e)) from e
-        args.run(args)
+        run(args)
     except UsageError as e:
-        print(f"quatnav: error: {e}", file=sys.stderr)
+        print(f"quatnav: error: {' '.join(str(e).split())}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("quatnav: error: out of memory", file=sys.stderr)
         return 2
     return 0
 

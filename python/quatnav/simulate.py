@@ -10,6 +10,9 @@ as binary packets.
 
 from __future__ import annotations
 
+import math
+import os
+
 import numpy as np
 
 from . import _attitude, _kinematics, _operations, vn
@@ -19,6 +22,7 @@ __all__ = [
     "GRAVITY_NED",
     "MAG_NED",
     "binary_recording",
+    "check_size",
     "recording",
     "trajectory",
 ]
@@ -28,6 +32,66 @@ GRAVITY_NED = np.array([0.0, 0.0, -9.80665])
 #: A mid-latitude magnetic field in NED [Gauss].
 MAG_NED = np.array([0.21, -0.01, 0.43])
 _INTERNAL_RATE = 1000.0  # Hz, of the integration
+# peak bytes per integration step and per output record, measured with tracemalloc
+# (the records' text or packets included) and rounded up
+_BYTES_PER_STEP = 80
+_BYTES_PER_RECORD = 700
+
+
+def _steps(rate: float) -> int:
+    """Integration steps per output sample: at least one, at rates above 1 kHz too."""
+    return max(1, round(_INTERNAL_RATE / rate))
+
+
+def _available_memory() -> int | None:
+    """Bytes of memory free for a new allocation (Linux's MemAvailable), if known."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_size(duration: float, rate: float, available: int | None = None) -> int:
+    """The number of records of a recording, after checking that it can be made.
+
+    Raises ValueError, naming the limit, for a duration or rate that is not a
+    positive finite number, a recording of no records, or one whose memory (the
+    1 kHz integration and the records' text) exceeds ``available`` bytes (default:
+    what the machine has free now).
+
+    Examples
+    --------
+    >>> check_size(30, 50)
+    1500
+    >>> check_size(1e12, 50, available=16 * 10**9)
+    Traceback (most recent call last):
+    ...
+    ValueError: --duration 1e+12 at 50 Hz is 5e+13 records, about 1.2e+08 GB of memory; \
+16 GB are available, enough for 1.4e+05 s at this rate
+    """
+    for name, value in (("--duration", duration), ("--rate", rate)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive number, not {value!r}")
+    records = duration * rate
+    if round(records) < 1:
+        raise ValueError(f"--duration {duration:g} at {rate:g} Hz is less than one record")
+    per_second = rate * (_steps(rate) * _BYTES_PER_STEP + _BYTES_PER_RECORD)
+    needed = duration * per_second
+    available = _available_memory() if available is None else available
+    if available is not None and needed > available:
+        raise ValueError(
+            f"--duration {duration:g} at {rate:g} Hz is {records:.2g} records, about "
+            f"{needed / 1e9:.2g} GB of memory; {available / 1e9:.3g} GB are available, "
+            f"enough for {available / per_second:.2g} s at this rate"
+        )
+    return round(records)
 
 
 def body_rate(t: np.ndarray) -> np.ndarray:
@@ -43,7 +107,7 @@ def body_rate(t: np.ndarray) -> np.ndarray:
 def trajectory(duration: float, rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Times [s], attitudes (scalar-last) and true body rates [rad/s] at ``rate`` Hz."""
     n_out = round(duration * rate)
-    step = round(_INTERNAL_RATE / rate)
+    step = _steps(rate)
     t_fine = np.arange(n_out * step) / (rate * step)
     q0 = _attitude.ypr_to_quat([35.0, 2.0, -1.0], degrees=True)
     q_fine = _kinematics.integrate(q0, body_rate(t_fine), dt=1 / (rate * step))
