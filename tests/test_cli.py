@@ -16,6 +16,7 @@ from helpers import capture_sentences, csv_cells, sentence_values
 from numpy.lib.recfunctions import structured_to_unstructured
 
 import quatnav as qn
+import quatnav._convert
 import quatnav.vn as vn
 from quatnav import simulate
 from quatnav.cli import main
@@ -710,3 +711,257 @@ def test_info_timing_phrase(time: vn.RecordTime, phrase: str) -> None:
     from quatnav.cli import timing
 
     assert timing(time) == phrase
+
+
+# -- every failure names its cause: subcommand x input, output and argument ---------------
+
+
+def _inputs(folder: Path) -> dict[str, Path]:
+    """One path per input class that is no usable log, made in ``folder``."""
+    (folder / "a-folder").mkdir()
+    (folder / "empty.log").write_bytes(b"")
+    os.mkfifo(folder / "fifo")
+    (folder / "broken.log").symlink_to(folder / "gone.log")
+    (folder / "garbage.log").write_bytes(b"\x00\x01 not a sensor log\n" * 10)
+    (folder / "rejected.log").write_bytes(b"$VNYPR,1,2,3*00\r\n" * 4 + b"\x00junk\n")
+    (folder / "no-attitude.bin").write_bytes(
+        vn.format_binary({"common.angular_rate": [0.1, 0.2, 0.3]}) * 3
+    )
+    (folder / "ymr.log").write_text(simulate.recording(1, 10))
+    return {
+        "missing": folder / "missing.log",
+        "folder": folder / "a-folder",
+        "empty": folder / "empty.log",
+        "character device": Path(os.devnull),
+        "fifo": folder / "fifo",
+        "broken link": folder / "broken.log",
+        "file in the path": folder / "ymr.log" / "x.log",
+        "no VectorNav records": folder / "garbage.log",
+        "all rejected": folder / "rejected.log",
+        "no attitude": folder / "no-attitude.bin",
+        "no such kind": folder / "ymr.log",
+    }
+
+
+# what the one line says of each input class
+INPUT_ERRORS = {
+    "missing": "cannot read '{path}': no such file",
+    "folder": "cannot read '{path}': it is a folder, not a log file",
+    "empty": "'{path}' is empty",
+    "character device": "cannot read '{path}': it is a character device, not a log file; "
+    "a serial port is read with convert --port",
+    "fifo": "cannot read '{path}': it is a FIFO (named pipe), not a log file; "
+    "a serial port is read with convert --port",
+    "broken link": "cannot read '{path}': a symbolic link to a missing file",
+    "file in the path": "cannot read '{path}': a part of its path is not a folder",
+    "no VectorNav records": "no VectorNav records in '{path}': its 200 bytes are garbage",
+    "all rejected": "every VectorNav message of '{path}' was rejected: 5 runs, 74 bytes; "
+    "commonest reason: bad checksum (4 runs)",
+    "no attitude": "no VectorNav records with attitude (a quaternion, DCM or yaw, pitch and "
+    "roll) in the input; the log has: common.0020 (3 records)",
+    "no such kind": "no QMR records (the log has: YMR)",
+}
+# info lists what a log holds, whatever its kinds: these are not its errors
+NOT_INFO_ERRORS = ("no attitude", "no such kind")
+
+
+def one_error_line(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    """The error line of a failing run of the command line (exit status 2)."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("quatnav: error: "), err
+    return err.removeprefix("quatnav: error: ").rstrip("\n")
+
+
+@pytest.mark.parametrize("subcommand", ["info", "convert", "plot"])
+@pytest.mark.parametrize("input_class", list(INPUT_ERRORS))
+def test_every_input_error_names_its_cause(
+    subcommand: str, input_class: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _inputs(tmp_path)[input_class]
+    if subcommand == "info" and input_class in NOT_INFO_ERRORS:
+        assert main(["info", str(path)]) == 0
+        return
+    argv = {
+        "info": ["info", str(path)],
+        "convert": ["convert", str(path), "-o", str(tmp_path / "out.csv")],
+        "plot": ["plot", str(path), "-o", str(tmp_path / "out.png")],
+    }[subcommand]
+    if input_class == "no such kind":
+        argv += ["--message", "QMR"]
+    assert one_error_line(argv, capsys) == INPUT_ERRORS[input_class].format(path=path)
+    assert not (tmp_path / "out.csv").exists() and not (tmp_path / "out.png").exists()
+
+
+@pytest.mark.parametrize("subcommand", ["info", "convert", "plot"])
+def test_an_unreadable_input_is_a_permission_error(
+    subcommand: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A file without read permission (for root, who reads any file, its open fails so)."""
+    log = tmp_path / "secret.log"
+    log.write_text(simulate.recording(1, 10))
+    log.chmod(0)
+    if os.geteuid() == 0:
+
+        def refused(path: str, mode: str) -> None:
+            raise PermissionError(13, "Permission denied", path)
+
+        monkeypatch.setattr(quatnav._convert, "open", refused, raising=False)
+    out = tmp_path / ("o.png" if subcommand == "plot" else "o.csv")
+    argv = [subcommand, str(log)] + ([] if subcommand == "info" else ["-o", str(out)])
+    assert one_error_line(argv, capsys) == f"cannot read '{log}': permission denied"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes in any folder")
+def test_an_unwritable_output_is_a_permission_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log, locked = tmp_path / "ymr.log", tmp_path / "locked"
+    log.write_text(simulate.recording(1, 10))
+    locked.mkdir(mode=0o500)
+    line = one_error_line(["convert", str(log), "-o", str(locked / "x.csv")], capsys)
+    assert line == f"cannot write '{locked / 'x.csv'}': permission denied in '{locked}'"
+
+
+def _outputs_of(folder: Path) -> dict[str, tuple[Path, str]]:
+    """Per output class, a path made in ``folder`` and what the one line says of it."""
+    (folder / "a-folder").mkdir()
+    (folder / "a-file").write_text("")
+    missing = folder / "missing-folder"
+    return {
+        "missing folder": (
+            missing / "out.csv",
+            f"cannot write '{missing / 'out.csv'}': the folder '{missing}' does not exist",
+        ),
+        "folder at the path": (
+            folder / "a-folder",
+            f"cannot write '{folder / 'a-folder'}': it is a folder",
+        ),
+        "file as the folder": (
+            folder / "a-file" / "out.csv",
+            f"cannot write '{folder / 'a-file' / 'out.csv'}': "
+            f"'{folder / 'a-file'}' is not a folder",
+        ),
+    }
+
+
+@pytest.mark.parametrize("subcommand", ["convert", "plot", "simulate"])
+@pytest.mark.parametrize(
+    "output_class", ["missing folder", "folder at the path", "file as the folder"]
+)
+def test_every_output_error_names_its_cause(
+    subcommand: str, output_class: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "ymr.log"
+    log.write_text(simulate.recording(1, 10))
+    out, message = _outputs_of(tmp_path)[output_class]
+    if subcommand == "plot" and out.suffix == ".csv":  # its own suffixes
+        out, message = out.with_suffix(".png"), message.replace("out.csv", "out.png")
+    argv = {
+        "convert": ["convert", str(log), "-o", str(out)],
+        "plot": ["plot", str(log), "-o", str(out)],
+        "simulate": ["simulate", "-o", str(out), "--duration", "1"],
+    }[subcommand]
+    assert one_error_line(argv, capsys) == message
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["convert", "{log}", "-o", "{tmp}/x.xlsx"],
+            "unknown output type '.xlsx': use .csv, .npz or .parquet",
+        ),
+        (
+            ["convert", "{log}", "-o", "{tmp}/x"],
+            "unknown output type '(none)': use .csv, .npz or .parquet",
+        ),
+        (["plot", "{log}", "-o", "{tmp}/x.csv"], "unknown output type '.csv': use .avif, "),
+        (
+            ["plot", "{log}", "-o", "{tmp}/x.png", "--rate", "0"],
+            "--rate must be a positive number, not 0.0",
+        ),
+        (
+            ["plot", "{log}", "-o", "{tmp}/x.png", "--rate", "nan"],
+            "--rate must be a positive number, not nan",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--duration", "1e12"],
+            "--duration 1e+12 at 50 Hz is 5e+13 records, about 1.2e+08 GB of memory; ",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--duration", "inf"],
+            "--duration must be a positive number, not inf",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--duration", "-1"],
+            "--duration must be a positive number, not -1.0",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--rate", "0"],
+            "--rate must be a positive number, not 0.0",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--duration", "0.01"],
+            "--duration 0.01 at 50 Hz is less than one record",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--message", "XYZ"],
+            "--message must be YMR or QMR, not 'XYZ'",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--seed", "-1"],
+            "--seed must be zero or positive, not -1",
+        ),
+        (
+            ["simulate", "-o", "{tmp}/s.log", "--rate", "fast"],
+            "argument --rate: invalid float value: 'fast' (see quatnav simulate --help)",
+        ),
+        (
+            ["simulate"],
+            "the following arguments are required: -o/--output (see quatnav simulate --help)",
+        ),
+        (["demo", "-o", "{log}"], "cannot write in '{log}': it is a file, not a folder"),
+        (
+            ["convert", "--port", "/dev/null", "-o", "-", "--count", "0"],
+            "--count must be positive, not 0",
+        ),
+        (
+            ["convert", "--port", "/dev/null", "-o", "-", "--idle", "-1"],
+            "--idle must be a positive number, not -1.0",
+        ),
+        (
+            ["convert", "--port", "/dev/null", "-o", "-", "--baud", "0"],
+            "--baud must be positive, not 0",
+        ),
+        (
+            ["convert", "{log}", "--port", "/dev/null", "-o", "-"],
+            "give a LOG file or --port, not both ('{log}', '/dev/null')",
+        ),
+        (["frobnicate"], "argument command: invalid choice: 'frobnicate'"),
+    ],
+)
+def test_every_argument_error_names_its_cause(
+    args: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "ymr.log"
+    log.write_text(simulate.recording(1, 10))
+    fill = {"{tmp}": str(tmp_path), "{log}": str(log)}
+    for key, value in fill.items():
+        args = [a.replace(key, value) for a in args]
+        message = message.replace(key, value)
+    assert one_error_line(args, capsys).startswith(message)
+    assert list(tmp_path.iterdir()) == [log]  # nothing written
+
+
+def test_simulate_size_names_the_limit(capsys: pytest.CaptureFixture[str]) -> None:
+    """The memory a recording needs is checked against what is available before any
+    array is made; the message names the longest recording that fits."""
+    with pytest.raises(ValueError, match=r"16 GB are available, enough for 1\.4e\+05 s"):
+        simulate.check_size(1e12, 50, available=16 * 10**9)
+    assert simulate.check_size(1.3e5, 50, available=16 * 10**9) == 6_500_000
+    line = one_error_line(["simulate", "-o", os.devnull, "--duration", "1e12"], capsys)
+    assert "GB are available, enough for " in line and "s at this rate" in line

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import quatnav as qn
 import quatnav.vn as vn
@@ -54,3 +55,21 @@ def test_binary_recording_is_the_same_motion() -> None:
     # the same noise as the ASCII recording of that seed, to float32
     qmr = vn.read(simulate.recording(10, 50, "QMR", seed=3).encode()).messages["QMR"]
     np.testing.assert_allclose(rec["accel_x"], qmr["accel_x"], atol=1e-3)
+
+
+def test_rates_above_the_integration_rate_give_every_record() -> None:
+    """At 5 kHz, above the 1 kHz integration, each record is still one step."""
+    t, q, _ = simulate.trajectory(0.01, 5000)
+    assert len(t) == len(q) == 50
+    np.testing.assert_allclose(np.diff(t), 1 / 5000)
+
+
+def test_check_size_refuses_what_memory_cannot_hold() -> None:
+    assert simulate.check_size(30, 50, available=10**9) == 1500
+    with pytest.raises(ValueError, match=r"is 1e\+08 records, .* 1 GB are available, "):
+        simulate.check_size(1e6, 100, available=10**9)
+    for duration, rate in ((0, 50), (-1, 50), (float("nan"), 50), (1, float("inf"))):
+        with pytest.raises(ValueError, match="must be a positive number"):
+            simulate.check_size(duration, rate)
+    with pytest.raises(ValueError, match="less than one record"):
+        simulate.check_size(0.001, 50)
