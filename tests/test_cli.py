@@ -942,6 +942,8 @@ def test_every_output_error_names_its_cause(
             "give a LOG file or --port, not both ('{log}', '/dev/null')",
         ),
         (["frobnicate"], "argument command: invalid choice: 'frobnicate'"),
+        (["simulate", "-o", "{tmp}/s.log", "--rate", "1e-310"], "--duration 60 at 1e-310 Hz is "),
+        (["convert", "{log}", "-o", "{log}"], "unknown output type '.log'"),
     ],
 )
 def test_every_argument_error_names_its_cause(
@@ -965,3 +967,11 @@ def test_simulate_size_names_the_limit(capsys: pytest.CaptureFixture[str]) -> No
     assert simulate.check_size(1.3e5, 50, available=16 * 10**9) == 6_500_000
     line = one_error_line(["simulate", "-o", os.devnull, "--duration", "1e12"], capsys)
     assert "GB are available, enough for " in line and "s at this rate" in line
+
+
+def test_the_input_is_never_the_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    log = tmp_path / "flight.csv"  # a log may have any name, an output's suffix
+    log.write_text(simulate.recording(1, 10))
+    before = log.read_bytes()
+    line = one_error_line(["convert", str(log), "-o", str(log)], capsys)
+    assert line == f"cannot write '{log}': it is the input" and log.read_bytes() == before

@@ -396,12 +396,16 @@ def check_records(log: vn.Log, path: str | os.PathLike[str]) -> None:
     )
 
 
-def check_output(path: str | os.PathLike[str], suffixes: Sequence[str] | None) -> None:
+def check_output(
+    path: str | os.PathLike[str],
+    suffixes: Sequence[str] | None,
+    source: str | os.PathLike[str] | None = None,
+) -> None:
     """Raise a `UsageError` naming why a file cannot be written at ``path``.
 
     Checked before any input is read: the folder exists and can be written in, the
-    path is not a folder or an unwritable file, and its suffix is one of
-    ``suffixes`` (any suffix when None).
+    path is not a folder, an unwritable file or the input ``source``, and its suffix
+    is one of ``suffixes`` (any suffix when None).
 
     Examples
     --------
@@ -427,6 +431,8 @@ the folder '/no/such/folder' does not exist
         raise UsageError(f"cannot write {name}: the folder {str(folder)!r} does not exist")
     if not folder.is_dir():
         raise UsageError(f"cannot write {name}: {str(folder)!r} is not a folder")
+    if source is not None and p.exists() and os.path.samefile(p, source):
+        raise UsageError(f"cannot write {name}: it is the input")
     if p.exists() and not os.access(p, os.W_OK):
         raise UsageError(f"cannot write {name}: permission denied")
     if not p.exists() and not os.access(folder, os.W_OK | os.X_OK):

@@ -284,7 +284,7 @@ def check_plot(args: argparse.Namespace) -> None:
         formats = sorted(f".{f}" for f in figure.canvas.get_supported_filetypes())
     finally:
         plt.close(figure)
-    check_output(args.output, formats)
+    check_output(args.output, formats, args.log)
 
 
 def cmd_plot(args: argparse.Namespace) -> None:
@@ -394,7 +394,7 @@ def check_convert(args: argparse.Namespace) -> None:
         if args.log is None:
             raise UsageError("give a LOG file, or --port for a live sensor")
         check_input(args.log)
-        check_output(args.output, SUFFIXES)
+        check_output(args.output, SUFFIXES, args.log)
         return
     if args.log is not None:
         raise UsageError(f"give a LOG file or --port, not both ({args.log!r}, {args.port!r})")

@@ -82,7 +82,8 @@ def check_size(duration: float, rate: float, available: int | None = None) -> in
     records = duration * rate
     if round(records) < 1:
         raise ValueError(f"--duration {duration:g} at {rate:g} Hz is less than one record")
-    per_second = rate * (_steps(rate) * _BYTES_PER_STEP + _BYTES_PER_RECORD)
+    steps = max(1.0, _INTERNAL_RATE / rate)  # a float: infinite at a subnormal rate
+    per_second = rate * (steps * _BYTES_PER_STEP + _BYTES_PER_RECORD)
     needed = duration * per_second
     available = _available_memory() if available is None else available
     if available is not None and needed > available:
