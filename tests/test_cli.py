@@ -975,3 +975,16 @@ def test_the_input_is_never_the_output(tmp_path: Path, capsys: pytest.CaptureFix
     before = log.read_bytes()
     line = one_error_line(["convert", str(log), "-o", str(log)], capsys)
     assert line == f"cannot write '{log}': it is the input" and log.read_bytes() == before
+
+
+def test_running_out_of_memory_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Memory that runs out despite the size checks is still an error line, not a traceback."""
+
+    def too_big(*args: object, **kwargs: object) -> str:
+        raise MemoryError
+
+    monkeypatch.setattr(simulate, "recording", too_big)
+    line = one_error_line(["simulate", "-o", str(tmp_path / "s.log"), "--duration", "1"], capsys)
+    assert line == "out of memory" and not (tmp_path / "s.log").exists()
