@@ -815,13 +815,21 @@ def test_an_unreadable_input_is_a_permission_error(
     assert one_error_line(argv, capsys) == f"cannot read '{log}': permission denied"
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes in any folder")
 def test_an_unwritable_output_is_a_permission_error(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """A folder without write permission (for root, who writes in any folder, the
+    access check says no as it would for anyone else)."""
     log, locked = tmp_path / "ymr.log", tmp_path / "locked"
     log.write_text(simulate.recording(1, 10))
     locked.mkdir(mode=0o500)
+    if os.geteuid() == 0:
+        access = os.access
+
+        def no_write(path: str | os.PathLike[str], mode: int) -> bool:
+            return not (Path(path) == locked and mode & os.W_OK) and access(path, mode)
+
+        monkeypatch.setattr(quatnav._convert.os, "access", no_write)
     line = one_error_line(["convert", str(log), "-o", str(locked / "x.csv")], capsys)
     assert line == f"cannot write '{locked / 'x.csv'}': permission denied in '{locked}'"
 
