@@ -97,9 +97,12 @@ static PyObject *VnReader_finish(VnReader *self, PyObject *noargs)
     if (r == NULL)
         return NULL;
     Py_DECREF(r);
+    /* collected_dict allocates, so other threads may run: keep them out of c */
+    self->busy = 1;
     d = collected_dict(self->c);
     free_collected(self->c);
     self->c = NULL;
+    self->busy = 0;
     return d;
 }
 

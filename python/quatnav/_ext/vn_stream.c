@@ -15,10 +15,17 @@
 
 #include "vn_records.h"
 
+/* feed() holds the GIL, but building its events allocates, the collector can
+ * run finalizers, and a finalizer's Python code lets other threads run: so a
+ * second call (or init) can reach the parser between two of its events. busy,
+ * taken and cleared with the GIL held, turns that into a RuntimeError. */
 typedef struct {
     PyObject_HEAD
     qn_vn_stream *st;
+    int busy;
 } VnStream;
+
+static const char in_use[] = "VnStream is in use by another thread";
 
 static int VnStream_init(VnStream *self, PyObject *args, PyObject *kw)
 {
@@ -26,6 +33,10 @@ static int VnStream_init(VnStream *self, PyObject *args, PyObject *kw)
     int allow = 0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|p", names, &allow))
         return -1;
+    if (self->busy) {
+        PyErr_SetString(PyExc_RuntimeError, in_use);
+        return -1;
+    }
     return open_stream(&self->st, allow);
 }
 
@@ -79,9 +90,15 @@ static PyObject *drain(VnStream *self, const unsigned char *data, size_t n, int 
         PyErr_SetString(PyExc_RuntimeError, "VnStream not initialized");
         return NULL;
     }
+    if (self->busy) {
+        PyErr_SetString(PyExc_RuntimeError, in_use);
+        return NULL;
+    }
+    self->busy = 1;
     list = PyList_New(0);
     if (list != NULL && !run_stream(self->st, data, n, finish, append_event, list))
         Py_CLEAR(list);
+    self->busy = 0;
     return list;
 }
 
