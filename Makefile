@@ -74,6 +74,17 @@ $(BUILD)/test_vn_portable: c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/v
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/vn/test_vn.c $(VN_SRC) c/src/attitude/attitude.c -lm -o $@
 
+# the core on several threads at once, under ASan/UBSan and under TSan (which cannot be
+# combined with ASan): the core has no global state, so TSan must find no race
+THREADS_TEST_SRC := c/tests/threads/test_threads.c $(VN_SRC) c/src/attitude/attitude.c
+$(BUILD)/test_threads: $(THREADS_TEST_SRC) c/tests/check.h $(CORE_HDR) $(VN_DEPS)
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $(THREADS_TEST_SRC) -lm -pthread -o $@
+
+$(BUILD)/test_threads_tsan: $(THREADS_TEST_SRC) c/tests/check.h $(CORE_HDR) $(VN_DEPS)
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include $(THREADS_TEST_SRC) -lm -pthread -o $@
+
 $(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/simd/test_elementary.c -lm -o $@
@@ -93,8 +104,11 @@ test-neon:
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
 test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitude_scalar \
-        $(BUILD)/test_elementary $(BUILD)/test_vn $(BUILD)/test_vn_portable test-neon
+        $(BUILD)/test_elementary $(BUILD)/test_vn $(BUILD)/test_vn_portable \
+        $(BUILD)/test_threads $(BUILD)/test_threads_tsan test-neon
 	$(BUILD)/test_attitude tests/reference/data
+	$(BUILD)/test_threads
+	$(BUILD)/test_threads_tsan | tail -1
 	$(BUILD)/test_attitude_avx2 tests/reference/data | tail -1
 	$(BUILD)/test_attitude_scalar tests/reference/data | tail -1
 	$(BUILD)/test_elementary tests/reference/data
