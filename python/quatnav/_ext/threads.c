@@ -86,6 +86,8 @@ void qn_parallel_for(size_t n, void (*fn)(void *ctx, size_t begin, size_t end), 
     s.fn = fn;
     s.ctx = ctx;
     s.n = n;
+    /* read once: a set_num_threads on another thread meanwhile sizes the next
+     * loop's team, never this one's (the team and its split live on this stack) */
     s.threads = (size_t)num_threads;
     if (s.threads > n / QN_PARALLEL_MIN)
         s.threads = n / QN_PARALLEL_MIN;
