@@ -133,7 +133,7 @@ lint: venv
 bench: venv
 	$(PY) -m pip install -q $(BENCH_DEPS)
 	$(PY) bench/bench_core.py
-	cd bench && ../$(PY) bench_ops.py && ../$(PY) bench_vn.py
+	cd bench && ../$(PY) bench_ops.py && ../$(PY) bench_vn.py && ../$(PY) bench_memory.py
 
 # Regenerate the committed mpmath reference data (not needed to run the tests).
 reference: venv

@@ -587,11 +587,13 @@ def test_message_by_groups_alone_or_an_ambiguity_error(
     log = tmp_path / "any.bin"
     log.write_bytes(b"x")
     out = tmp_path / "x.csv"
-    monkeypatch.setattr(vn, "read", lambda *a, **k: fake_log(["time.0001+attitude.0002", "YMR"]))
+    monkeypatch.setattr(
+        vn, "read_batches", lambda *a, **k: iter([fake_log(["time.0001+attitude.0002", "YMR"])])
+    )
     assert main(["convert", str(log), "-o", str(out), "--message", "time+attitude"]) == 0
     assert "2 time.0001+attitude.0002 records" in capsys.readouterr().err
     both = ["time.0001+attitude.0002", "time.0003+attitude.0002"]
-    monkeypatch.setattr(vn, "read", lambda *a, **k: fake_log(both))
+    monkeypatch.setattr(vn, "read_batches", lambda *a, **k: iter([fake_log(both)]))
     assert main(["convert", str(log), "-o", str(out), "--message", "time+attitude"]) == 2
     err = capsys.readouterr().err
     assert err == (
@@ -710,3 +712,117 @@ def test_info_timing_phrase(time: vn.RecordTime, phrase: str) -> None:
     from quatnav.cli import timing
 
     assert timing(time) == phrase
+
+
+# --- info and convert in batches; outputs never half-written ---
+
+
+def test_info_in_batches_says_what_the_whole_log_says(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The counts, spans, median intervals, fields and rejected runs of info are those of
+    vn.read of the whole log, whatever the batch size."""
+    from quatnav.cli import timing
+
+    log = tmp_path / "kinds.log"
+    log.write_bytes(packets_100hz(7) + b"garbage\r\n" + several_kinds() + b"$VNYMR,1*00\r\n")
+    whole = vn.read(log)
+    expected = [f"{log}: {whole.size} bytes"]
+    for kind in sorted(whole.messages):
+        expected.append(f"{kind}: {len(whole.messages[kind])} records; {timing(whole.time(kind))}")
+    expected += whole.rejections()
+    for batch_bytes in (3, 50, 1 << 20):
+        monkeypatch.setattr(vn, "_CHUNK", batch_bytes)
+        assert main(["info", str(log)]) == 0
+        lines = [s for s in capsys.readouterr().out.splitlines() if not s.startswith("  fields")]
+        assert lines == expected
+
+
+def slow_convert(log: Path, out: Path) -> subprocess.Popen[str]:
+    """quatnav convert in a child that writes a batch of 200 bytes every 20 ms."""
+    script = (
+        "import sys, time\n"
+        "from quatnav import _convert, vn\n"
+        "vn._CHUNK = 200\n"
+        "write = _convert.Sink.write\n"
+        "_convert.Sink.write = lambda self, cols: (time.sleep(0.02), write(self, cols))[1]\n"
+        "from quatnav.cli import main\n"
+        f"sys.exit(main(['convert', {str(log)!r}, '-o', {str(out)!r}]))\n"
+    )
+    return subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.parametrize(("signum", "status"), [(2, 130), (15, 2)])
+def test_an_interrupted_convert_leaves_no_output_and_no_temporary_file(
+    log_file: Path, tmp_path: Path, signum: int, status: int
+) -> None:
+    import signal
+    import time
+
+    out = tmp_path / "flight.csv"
+    child = slow_convert(log_file, out)
+    deadline = time.monotonic() + 60
+    while not any(p.name.startswith(".flight.csv.") for p in tmp_path.iterdir()):
+        assert child.poll() is None and time.monotonic() < deadline
+        time.sleep(0.01)
+    time.sleep(0.1)  # some batches written
+    child.send_signal(signal.Signals(signum))
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == status
+    how = "interrupted" if status == 130 else "terminated"
+    assert err == f"quatnav: error: {how}: {str(out)!r} not written\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["flight.log"]
+
+
+def test_convert_that_fails_mid_write_keeps_the_previous_output(
+    log_file: Path,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from quatnav import _convert
+
+    out = tmp_path / "flight.csv"
+    out.write_text("before\n")
+    monkeypatch.setattr(vn, "_CHUNK", 500)
+    calls = []
+    append = _convert.Sink._append
+
+    def full(self: _convert.Sink, cols: dict[str, np.ndarray]) -> None:
+        calls.append(1)
+        if len(calls) == 3:
+            raise OSError(28, "No space left on device")
+        append(self, cols)
+
+    monkeypatch.setattr(_convert.Sink, "_append", full)
+    assert main(["convert", str(log_file), "-o", str(out)]) == 2
+    assert capsys.readouterr().err == (
+        f"quatnav: error: cannot write {str(out)!r}: No space left on device\n"
+    )
+    assert out.read_text() == "before\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["flight.csv", "flight.log"]
+
+
+def test_live_port_rows_are_in_the_file_while_the_port_is_silent(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    import types
+
+    live = tmp_path / "live.csv"
+    seen: list[int] = []
+
+    class Silent(_FakeSerial):
+        data = packets_100hz(30)
+
+        def read(self, n: int) -> bytes:
+            got = self.stream.read(n)
+            if not got and not seen:  # the sensor has gone quiet: what is in the file?
+                seen.append(len(live.read_text().splitlines()))
+            return got
+
+    module = types.ModuleType("serial")
+    module.Serial = Silent  # type: ignore[attr-defined]
+    module.SerialException = OSError  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "serial", module)
+    assert main(["convert", "--port", "fake", "--idle", "0.2", "-o", str(live)]) == 0
+    assert seen == [31]  # the header and every row, before the port's end

@@ -16,7 +16,19 @@ import pytest
 
 import quatnav as qn
 import quatnav.vn as vn
-from quatnav._convert import DCM, QUAT, YPR, UsageError, choose, convert, read_log, table
+from quatnav._convert import (
+    DCM,
+    QUAT,
+    YPR,
+    Sink,
+    UsageError,
+    choose,
+    conform,
+    convert,
+    read_log,
+    table,
+    write,
+)
 
 # what a record's own fields are called (the readers' names)
 OWN = {"quat": QUAT, "dcm": DCM, "ypr": YPR}
@@ -310,3 +322,133 @@ def test_convert_every_field_of_a_kind_without_attitude(tmp_path: Path) -> None:
         convert(log, out, ["ypr"], degrees=True, message="ERR", fields="all")
     with pytest.raises(UsageError, match="outputs are a list"):
         convert(log, out, [], degrees=True, message="ERR")
+
+
+# --- logs read and converted in batches (vn.read_batches, Sink) ---
+
+
+def mixed_log() -> bytes:
+    """Binary packets, ASCII kinds, a trailer that first appears half-way, register replies
+    of growing width and garbage: every way a batch can differ from the whole log."""
+    ymr = [0.2, 0.01, 0.45, 0.0, 0.0, -9.81, 0.01, -0.02, 0.03]
+    text = "".join(
+        vn.format_ascii("YMR", [10.0 * k, 1.0, -1.0, *ymr], serial_count=100 + k if k > 6 else None)
+        + vn.format_ascii("RRG5", [115200] if k < 5 else [115200, 1])
+        for k in range(12)
+    )
+    garbage = b"\x00junk\r\n$VNYMR,1,2*00\r\n"
+    return binary_log(("common.quaternion",), 10) + garbage + text.encode()
+
+
+def joined(batches: list[vn.Log], kind: str, fields: tuple[tuple[str, str], ...]) -> np.ndarray:
+    return np.concatenate(
+        [conform(b.messages[kind], fields) for b in batches if kind in b.messages]
+    )
+
+
+@pytest.mark.parametrize("batch_bytes", [1, 7, 64, 1000, 1 << 20])
+def test_batches_hold_the_records_of_read(batch_bytes: int) -> None:
+    data = mixed_log()
+    whole = vn.read(data)
+    batches = list(vn.read_batches(data, batch_bytes=batch_bytes))
+    assert batches[-1].size == len(data)
+    assert {k for b in batches for k in b.messages} == set(whole.messages)
+    for kind, records in whole.messages.items():
+        got = joined(batches, kind, whole.fields[kind])
+        assert got.dtype == records.dtype and got.tobytes() == records.tobytes()
+    rejected = np.concatenate([b.rejected for b in batches])
+    assert rejected.tobytes() == whole.rejected.tobytes() and len(rejected) == 2
+
+
+def test_batches_of_the_shared_captures_hold_the_records_of_read(vectornav_dir: Path) -> None:
+    for path in sorted(p for p in vectornav_dir.rglob("*") if p.suffix in (".txt", ".csv")):
+        whole = vn.read(path)
+        batches = list(vn.read_batches(path, batch_bytes=65_521))
+        for kind, records in whole.messages.items():
+            assert joined(batches, kind, whole.fields[kind]).tobytes() == records.tobytes(), path
+        rejected = np.concatenate([b.rejected for b in batches])
+        assert rejected.tobytes() == whole.rejected.tobytes(), path
+
+
+def whole_conversion(data: bytes, out: Path, outputs: list[str], **kw: object) -> None:
+    """What convert wrote before it read in batches: the table of the whole log, at once."""
+    log = vn.read(data)
+    kind = choose(log, kw.get("message"))  # type: ignore[arg-type]
+    every = kw.get("fields") is not None
+    write(table(log.messages[kind], outputs, True, log.fields[kind], every_field=every), out)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz", ".parquet"])
+@pytest.mark.parametrize(
+    ("outputs", "kw"),
+    [
+        (["ypr", "quat", "rate"], {}),
+        ([], {"message": "YMR", "fields": "all"}),  # serial_count appears half-way
+        ([], {"message": "RRG5", "fields": "all"}),  # value2 appears half-way
+    ],
+)
+def test_convert_in_batches_is_the_whole_conversion(
+    tmp_path: Path, suffix: str, outputs: list[str], kw: dict[str, str]
+) -> None:
+    log = tmp_path / "mixed.log"
+    log.write_bytes(mixed_log())
+    expected = tmp_path / f"whole{suffix}"
+    whole_conversion(log.read_bytes(), expected, outputs, **kw)
+    for batch_bytes in (5, 333, 1 << 20):
+        out = tmp_path / f"batches{suffix}"
+        done = convert(log, out, outputs, True, batch_bytes=batch_bytes, **kw)  # type: ignore[arg-type]
+        assert done.rejected_runs == 2 and done.records == len(read_back_any(expected))
+        if suffix == ".csv":
+            assert out.read_bytes() == expected.read_bytes()
+        else:
+            pd.testing.assert_frame_equal(read_back_any(out), read_back_any(expected))
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["mixed.log", f"whole{suffix}", f"batches{suffix}"]
+    )
+
+
+def read_back_any(path: Path) -> pd.DataFrame:
+    return pd.read_parquet(path) if path.suffix == ".parquet" else read_back(path)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz", ".parquet"])
+def test_a_failed_convert_leaves_the_previous_output_and_no_temporary_file(
+    tmp_path: Path, suffix: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    log = tmp_path / "mixed.log"
+    log.write_bytes(mixed_log())
+    out = tmp_path / f"out{suffix}"
+    out.write_bytes(b"the previous output")
+    calls = []
+    real = Sink._append if suffix != ".npz" else np.savez
+
+    def full(*args: object, **kw: object) -> None:
+        calls.append(1)
+        if len(calls) == 2 or suffix == ".npz":
+            raise OSError(28, "No space left on device")
+        real(*args, **kw)  # type: ignore[operator]
+
+    if suffix == ".npz":
+        monkeypatch.setattr(np, "savez", full)
+    else:
+        monkeypatch.setattr(Sink, "_append", full)
+    with pytest.raises(UsageError, match=r"cannot write .*No space left on device"):
+        convert(log, out, ["ypr"], True, batch_bytes=300)
+    assert out.read_bytes() == b"the previous output"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mixed.log", f"out{suffix}"]
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 40, 41])
+def test_summary_median_interval_is_that_of_the_whole_log(n: int) -> None:
+    rng = np.random.default_rng(n)
+    times = 10**9 + np.cumsum(rng.choice([4_999_000, 5_000_000, 5_000_000, 5_002_000, -7], n))
+    data = b"".join(vn.format_binary({"common.time_startup": int(t)}) for t in times)
+    whole = vn.read(data)
+    (kind,) = whole.messages
+    for batch_bytes in (1, 29, 1 << 20):
+        summary = vn.Summary()
+        for batch in vn.read_batches(data, batch_bytes=batch_bytes):
+            summary.add(batch)
+        time = summary.time(kind)
+        assert time.interval == whole.time(kind).interval and time.rate == whole.time(kind).rate
+        assert time.span == whole.time(kind).span and summary.counts[kind] == n

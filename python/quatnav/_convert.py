@@ -15,9 +15,11 @@ has one, else from its DCM, else from its yaw, pitch and roll.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Sequence
+import tempfile
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import ExitStack
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,11 +29,14 @@ __all__ = [
     "EVERY_FIELD",
     "OUTPUTS",
     "LogSummary",
+    "Sink",
     "UsageError",
     "attitude_of",
     "choose",
+    "conform",
     "convert",
     "has_attitude",
+    "iter_log",
     "matches",
     "outputs_of",
     "read_log",
@@ -130,9 +135,15 @@ def choose(log: vn.Log, message: str | None) -> str:
     ``message`` is a kind as `quatnav.vn.read` names it, or a binary kind's groups alone
     (``"time+imu"``) when exactly one kind of the log has them.
     """
-    kinds = sorted(log.messages)
+    counts = {k: len(a) for k, a in log.messages.items()}
+    return _choose(counts, {k for k, a in log.messages.items() if has_attitude(a)}, message)
+
+
+def _choose(counts: dict[str, int], attitude: set[str], message: str | None) -> str:
+    """`choose` from the records of each kind and the kinds that carry attitude."""
+    kinds = sorted(counts)
     if message is not None:
-        if message in log.messages:
+        if message in counts:
             return message
         found = [k for k in kinds if matches(k, message)]
         if len(found) == 1:
@@ -140,10 +151,10 @@ def choose(log: vn.Log, message: str | None) -> str:
         if found:
             raise UsageError(f"{message} is ambiguous: the log has {', '.join(found)}")
         raise UsageError(f"no {message} records (the log has: {', '.join(kinds) or 'none'})")
-    with_attitude = [k for k in kinds if has_attitude(log.messages[k]) and len(log.messages[k])]
+    with_attitude = [k for k in kinds if k in attitude and counts[k]]
     if not with_attitude:
         raise UsageError("no VectorNav records with attitude in the input")
-    return max(with_attitude, key=lambda k: len(log.messages[k]))
+    return max(with_attitude, key=lambda k: counts[k])
 
 
 def matches(kind: str, message: str) -> bool:
@@ -255,38 +266,137 @@ def _outputs(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict
 
 
 def write(cols: dict[str, np.ndarray], out: Path) -> None:
-    """Write columns as CSV, NPZ or Parquet, by the suffix of ``out``."""
-    try:
-        _write(cols, out)
-    except OSError as e:
-        raise UsageError(f"cannot write {str(out)!r}: {e.strerror or e}") from e
+    """Write columns as CSV, NPZ or Parquet, by the suffix of ``out``.
+
+    The file appears complete or not at all (`Sink`).
+    """
+    with Sink(out) as sink:
+        sink.write(cols)
+        sink.commit()
 
 
-def _write(cols: dict[str, np.ndarray], out: Path) -> None:
-    suffix = out.suffix.lower()
-    if suffix == ".csv":
-        try:  # pandas writes the shortest digits that read back exactly
-            import pandas as pd
+_SUFFIXES = (".csv", ".npz", ".parquet")
 
-            pd.DataFrame(cols).to_csv(out, index=False)
-        except ImportError:
-            matrix = np.column_stack(list(cols.values()))
-            np.savetxt(out, matrix, delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
-    elif suffix == ".npz":
-        np.savez(out, **cols)
-    elif suffix == ".parquet":
+
+class Sink:
+    """An output file written table by table, then renamed into place.
+
+    The tables go to a temporary file beside ``out`` (hidden, ``.OUT.*.part.SUFFIX``);
+    `commit` renames it to ``out`` (`os.replace`) once it is complete. Leaving the
+    ``with`` block without `commit` (an error, Ctrl-C, SIGTERM turned into an exception)
+    removes it: ``out`` is then untouched, absent or as it was. CSV is appended table by
+    table and Parquet written as one row group per table, so memory holds one table;
+    NPZ (a zip of whole arrays, which `numpy.savez` cannot append to) holds every table
+    until `commit`. The result is that of one table of all the rows: CSV and NPZ the
+    same bytes, Parquet the same columns and values.
+    """
+
+    def __init__(self, out: Path) -> None:
+        self.out = Path(out)
+        self.suffix = self.out.suffix.lower()
+        if self.suffix not in _SUFFIXES:
+            raise UsageError(f"unknown output type {self.out.suffix!r}: use .csv, .npz or .parquet")
+        if self.suffix == ".parquet":
+            try:
+                import pandas  # noqa: F401
+                import pyarrow.parquet  # noqa: F401
+            except ImportError as e:
+                raise UsageError(
+                    "Parquet output needs pandas and pyarrow (pip install quatnav[io])"
+                ) from e
+        self.temp: Path | None = None
+        self.file: Any = None
+        self.parquet: Any = None
+        self.held: list[dict[str, np.ndarray]] = []  # NPZ, and a first table of no rows
+        self.written = False
+
+    def __enter__(self) -> Sink:
         try:
-            import pandas as pd
-        except ImportError as e:
-            raise UsageError(
-                "Parquet output needs pandas and pyarrow (pip install quatnav[io])"
-            ) from e
+            fd, name = tempfile.mkstemp(
+                dir=self.out.parent, prefix=f".{self.out.name}.", suffix=f".part{self.suffix}"
+            )
+        except OSError as e:
+            raise self._cannot(e) from e
+        os.close(fd)
+        self.temp = Path(name)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._close()
+        if self.temp is not None:
+            self.temp.unlink(missing_ok=True)
+            self.temp = None
+
+    def _cannot(self, e: OSError) -> UsageError:
+        return UsageError(f"cannot write {str(self.out)!r}: {e.strerror or e}")
+
+    def write(self, cols: dict[str, np.ndarray]) -> None:
+        """Append a table (the same columns every time)."""
+        if self.suffix == ".npz":
+            self.held.append(cols)
+            return
+        if not len(next(iter(cols.values()), ())):
+            if not self.written and not self.held:  # its header, if no rows come
+                self.held.append(cols)
+            return
         try:
-            pd.DataFrame(cols).to_parquet(out)
-        except ImportError as e:
-            raise UsageError(f"Parquet output needs pyarrow: {e}") from e
-    else:
-        raise UsageError(f"unknown output type {out.suffix!r}: use .csv, .npz or .parquet")
+            self._append(cols)
+        except OSError as e:
+            raise self._cannot(e) from e
+        self.written = True
+
+    def _append(self, cols: dict[str, np.ndarray]) -> None:
+        assert self.temp is not None
+        if self.suffix == ".csv":
+            if self.file is None:
+                self.file = open(self.temp, "w", newline="")
+            try:  # pandas writes the shortest digits that read back exactly
+                import pandas as pd
+
+                pd.DataFrame(cols).to_csv(self.file, index=False, header=not self.written)
+            except ImportError:
+                matrix = np.column_stack(list(cols.values()))
+                header = ",".join(cols) if not self.written else ""
+                np.savetxt(
+                    self.file, matrix, delimiter=",", header=header, comments="", fmt="%.17g"
+                )
+        else:
+            import pandas as pd
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            table = pa.Table.from_pandas(pd.DataFrame(cols), preserve_index=False)
+            if self.parquet is None:
+                self.parquet = pq.ParquetWriter(self.temp, table.schema)
+            self.parquet.write_table(table)
+
+    def _close(self) -> None:
+        file, parquet, self.file, self.parquet = self.file, self.parquet, None, None
+        if file is not None:
+            file.close()
+        if parquet is not None:
+            parquet.close()
+
+    def commit(self) -> None:
+        """Finish the file and rename it to ``out``."""
+        assert self.temp is not None
+        try:
+            if self.suffix == ".npz":
+                np.savez(self.temp, **_concatenated(self.held))
+            elif not self.written and self.held:
+                self._append(self.held[0])
+            self._close()
+            os.replace(self.temp, self.out)
+        except OSError as e:
+            raise self._cannot(e) from e
+        self.temp = None
+
+
+def _concatenated(tables: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """One table of the rows of ``tables``, in order."""
+    if len(tables) == 1:
+        return tables[0]
+    return {c: np.concatenate([t[c] for t in tables]) for c in tables[0]}
 
 
 def read_log(
@@ -307,6 +417,53 @@ def read_log(
     return log
 
 
+def iter_log(
+    path: str | os.PathLike[str],
+    allow_no_checksum: bool = False,
+    progress: Callable[[int, int | None], None] | None = None,
+    batch_bytes: int | None = None,
+) -> Iterator[vn.Log]:
+    """`vn.read_batches` of a file, with `read_log`'s `UsageError` for a missing,
+    unreadable or empty file."""
+    p = Path(path)
+    if not p.is_file():
+        raise UsageError(f"cannot read {str(path)!r}: no such file")
+    batches = vn.read_batches(p, allow_no_checksum, progress, batch_bytes=batch_bytes)
+    try:
+        for batch in batches:
+            if batch.size == 0:
+                raise UsageError(f"{str(path)!r} is empty")
+            yield batch
+    except OSError as e:
+        raise UsageError(f"cannot read {str(path)!r}: {e.strerror or e}") from e
+
+
+def conform(records: np.ndarray, fields: tuple[tuple[str, str], ...]) -> np.ndarray:
+    """A batch's records with the columns of ``fields`` that it lacks (trailers, register
+    values a batch's replies did not reach) as NaN, as the whole log holds them."""
+    names = records.dtype.names or ()
+    if all(f in names for f, _ in fields):
+        return records
+    dtype = [(f, records.dtype[f] if f in names else np.float64) for f, _ in fields] + [
+        (t, records.dtype[t]) for t in ("offset", "line")
+    ]
+    out = np.empty(len(records), dtype)
+    for f, _ in fields:
+        out[f] = records[f] if f in names else np.nan
+    for t in ("offset", "line"):
+        out[t] = records[t]
+    return out
+
+
+class _Part:
+    """The table of one kind as it is written: its columns, and whether they still are
+    those of the whole log."""
+
+    def __init__(self, sink: Sink, fields: tuple[tuple[str, str], ...]) -> None:
+        self.sink, self.fields = sink, fields
+        self.error: UsageError | None = None
+
+
 def convert(
     path: str | os.PathLike[str],
     output: str | os.PathLike[str],
@@ -316,26 +473,84 @@ def convert(
     allow_no_checksum: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
     fields: str | None = None,
+    batch_bytes: int | None = None,
 ) -> LogSummary:
     """Read one log, choose its message kind, write its `table`; raise `UsageError` on failure.
 
     ``fields="all"`` (`EVERY_FIELD`) writes every field of the kind too, and needs
     ``message``: which kind's fields are wanted is the user's to say.
+
+    The log is read and written ``batch_bytes`` at a time (`quatnav.vn.read_batches`), in
+    one pass: the kind is chosen at the end, so each kind that could be chosen (each with
+    attitude, or each that ``message`` names) is written to a temporary file of its own
+    and only the chosen one is renamed to ``output`` (`Sink`). The one case read twice: a
+    kind whose columns grow in the middle of the log (a trailer first seen there), which
+    is written again from the start with the columns of the whole log. The output is the
+    same for any ``batch_bytes``, and the same as that of the whole log at once.
     """
     outputs = outputs_of(outputs, fields)
-    log = read_log(path, allow_no_checksum, progress)
-    if fields is not None and message is None:
-        kinds = ", ".join(sorted(log.messages)) or "none"
-        raise UsageError(f"--fields {fields} needs --message KIND (the log has: {kinds})")
-    kind = choose(log, message)
-    records = log.messages[kind]
-    cols = table(records, outputs, degrees, log.fields[kind], every_field=fields is not None)
-    write(cols, Path(output))
+    out = Path(output)
+    Sink(out)  # an unknown output type is an error before the log is read
+    every_field = fields is not None
+
+    def wanted(kind: str, records: np.ndarray) -> bool:
+        if message is not None:
+            return matches(kind, message)
+        return not every_field and has_attitude(records)
+
+    counts: dict[str, int] = {}
+    attitude: set[str] = set()
+    whole: dict[str, tuple[tuple[str, str], ...]] = {}
+    parts: dict[str, _Part] = {}
+    rejected_runs = rejected_bytes = 0
+    with ExitStack() as stack:
+        for batch in iter_log(path, allow_no_checksum, progress, batch_bytes):
+            rejected_runs += len(batch.rejected)
+            rejected_bytes += int(batch.rejected["length"].sum())
+            for kind, records in batch.messages.items():
+                counts[kind] = counts.get(kind, 0) + len(records)
+                whole[kind] = vn._merged_fields(whole.get(kind, ()), batch.fields[kind])
+                if has_attitude(records):
+                    attitude.add(kind)
+                if not wanted(kind, records):
+                    continue
+                part = parts.get(kind)
+                if part is None:
+                    part = parts[kind] = _Part(stack.enter_context(Sink(out)), whole[kind])
+                if part.error is None and part.fields == whole[kind]:
+                    _write_part(part, records, outputs, degrees, every_field)
+        if every_field and message is None:
+            kinds = ", ".join(sorted(counts)) or "none"
+            raise UsageError(f"--fields {fields} needs --message KIND (the log has: {kinds})")
+        kind = _choose(counts, attitude, message)
+        part = parts[kind]
+        if part.fields != whole[kind]:  # columns that grew: the kind again, whole
+            part = _Part(stack.enter_context(Sink(out)), whole[kind])
+            for batch in iter_log(path, allow_no_checksum, None, batch_bytes):
+                if kind in batch.messages:
+                    _write_part(part, batch.messages[kind], outputs, degrees, every_field)
+        if part.error is not None:
+            raise part.error
+        part.sink.commit()
     return LogSummary(
         path=str(path),
         output=str(output),
         message=kind,
-        records=len(records),
-        rejected_runs=len(log.rejected),
-        rejected_bytes=int(log.rejected["length"].sum()) if len(log.rejected) else 0,
+        records=counts[kind],
+        rejected_runs=rejected_runs,
+        rejected_bytes=rejected_bytes,
     )
+
+
+def _write_part(
+    part: _Part, records: np.ndarray, outputs: Sequence[str], degrees: bool, every_field: bool
+) -> None:
+    """The `table` of a batch's records of the part's kind, appended to it; a table that
+    cannot be made (no angular rate for ``rate``) is the part's error, raised only if
+    its kind is the one chosen."""
+    try:
+        cols = table(conform(records, part.fields), outputs, degrees, part.fields, every_field)
+    except UsageError as e:
+        part.error = e
+        return
+    part.sink.write(cols)

@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import argparse
 import csv
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +32,7 @@ from ._convert import (
     choose,
     convert,
     has_attitude,
+    iter_log,
     matches,
     outputs_of,
     table,
@@ -75,16 +78,18 @@ def _progress(path: str) -> ProgressBar | None:
 
 
 def cmd_info(args: argparse.Namespace) -> None:
-    log = read_log(args.log, args.allow_no_checksum)
-    print(f"{args.log}: {log.size} bytes")
-    for kind in sorted(log.messages):
-        print(f"{kind}: {len(log.messages[kind])} records; {timing(log.time(kind))}")
+    summary = vn.Summary()
+    for batch in iter_log(args.log, args.allow_no_checksum, _progress(args.log)):
+        summary.add(batch)
+    print(f"{args.log}: {summary.size} bytes")
+    for kind in sorted(summary.counts):
+        print(f"{kind}: {summary.counts[kind]} records; {timing(summary.time(kind))}")
         fields = ", ".join(  # a unit that a column name would carry
             name if vn.column_name(name, unit) == name else f"{name} [{unit}]"
-            for name, unit in log.fields[kind]
+            for name, unit in summary.fields[kind]
         )
         print(f"  fields: {fields or 'none'}")
-    for line in log.rejections():
+    for line in summary.rejections():
         print(line)
 
 
@@ -96,7 +101,7 @@ def _decimal(value: Any, unit: str) -> str:
     return f"{sign}{ns // 10**9}.{ns % 10**9:09d}".rstrip("0").rstrip(".")
 
 
-def timing(time: vn.RecordTime) -> str:
+def timing(time: vn.RecordTime | vn.TimeSummary) -> str:
     """The sample rate and time span of a kind, and the field they come from."""
     if time.source is None:
         return "no time (records keep their line and offset)"
@@ -231,21 +236,43 @@ def convert_live(args: argparse.Namespace) -> None:
     )
 
 
+class _Terminated(Exception):
+    """SIGTERM during a conversion, raised where the program is so that it cleans up."""
+
+
+def _terminated(signum: int, frame: Any) -> None:
+    raise _Terminated
+
+
 def cmd_convert(args: argparse.Namespace) -> None:
     if args.port is not None:
         return convert_live(args)
     if args.log is None:
         raise UsageError("give a LOG file, or --port for a live sensor")
-    done = convert(
-        args.log,
-        args.output,
-        _outputs(args.to, args.fields),
-        degrees=not args.radians,
-        message=args.message,
-        allow_no_checksum=args.allow_no_checksum,
-        progress=_progress(args.log),
-        fields=args.fields,
-    )
+    outputs = _outputs(args.to, args.fields)
+    on_main_thread = threading.current_thread() is threading.main_thread()
+    before = signal.signal(signal.SIGTERM, _terminated) if on_main_thread else None
+    try:
+        done = convert(
+            args.log,
+            args.output,
+            outputs,
+            degrees=not args.radians,
+            message=args.message,
+            allow_no_checksum=args.allow_no_checksum,
+            progress=_progress(args.log),
+            fields=args.fields,
+        )
+    except (KeyboardInterrupt, _Terminated) as e:
+        # convert has removed its temporary file: the output is absent or as it was
+        how, status = (
+            ("interrupted", 130) if isinstance(e, KeyboardInterrupt) else ("terminated", 2)
+        )
+        print(f"quatnav: error: {how}: {args.output!r} not written", file=sys.stderr)
+        raise SystemExit(status) from None
+    finally:
+        if on_main_thread:
+            signal.signal(signal.SIGTERM, before)
     print(
         f"{args.output}: {done.records} {done.message} records; "
         f"{done.rejected_runs} rejected runs ({done.rejected_bytes} bytes)",

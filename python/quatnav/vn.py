@@ -33,11 +33,14 @@ __all__ = [
     "Log",
     "Record",
     "RecordTime",
+    "Summary",
+    "TimeSummary",
     "column_name",
     "format_ascii",
     "format_binary",
     "iter_messages",
     "read",
+    "read_batches",
     "record_time",
 ]
 
@@ -392,15 +395,111 @@ class Log:
 
     def rejections(self) -> list[str]:
         """One line per rejection reason: runs, bytes and the first run's place."""
-        lines = []
-        for reason in sorted(set(self.rejected["reason"])):
-            runs = self.rejected[self.rejected["reason"] == reason]
-            first = runs[0]
-            lines.append(
-                f"rejected ({reason}): {len(runs)} runs, {int(runs['length'].sum())} bytes; "
-                f"first at byte {int(first['offset'])}, line {int(first['line'])}"
+        return _rejection_lines(_rejected_by_reason(self.rejected))
+
+
+# per rejection reason: runs, bytes, the first run's offset and line
+_Rejections = dict[str, list[int]]
+
+
+def _rejected_by_reason(rejected: np.ndarray, into: _Rejections | None = None) -> _Rejections:
+    """The rejected runs counted by reason, added to ``into`` (runs of a later batch)."""
+    into = {} if into is None else into
+    for reason in sorted(set(rejected["reason"])):
+        runs = rejected[rejected["reason"] == reason]
+        seen = into.setdefault(str(reason), [0, 0, int(runs[0]["offset"]), int(runs[0]["line"])])
+        seen[0] += len(runs)
+        seen[1] += int(runs["length"].sum())
+    return into
+
+
+def _rejection_lines(by_reason: _Rejections) -> list[str]:
+    return [
+        f"rejected ({reason}): {runs} runs, {length} bytes; first at byte {offset}, line {line}"
+        for reason, (runs, length, offset, line) in sorted(by_reason.items())
+    ]
+
+
+def _median(values: np.ndarray, counts: np.ndarray) -> float | None:
+    """`numpy.median` of the sorted distinct ``values`` each repeated ``counts`` times:
+    the middle one, or the mean of the two middle ones."""
+    n = int(counts.sum())
+    if n == 0:
+        return None
+    ends = np.cumsum(counts)
+    middle = values[np.searchsorted(ends, [(n - 1) // 2, n // 2], side="right")]
+    return float(np.mean(middle[: 2 - n % 2]))
+
+
+class Summary:
+    """What ``quatnav info`` says of a log, gathered batch by batch (`read_batches`):
+    per kind its records, columns and `TimeSummary`, and the rejected runs by reason.
+
+    Memory holds, per kind, each distinct interval between consecutive times and how
+    often it occurs (a steady sensor has a few), so that the median interval, and the
+    sample rate, are exactly those of the whole log (`RecordTime.interval`) in memory
+    bounded by the distinct intervals, not by the records.
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> packets = [vn.format_binary({"common.time_startup": 5_000_000 * k}) for k in range(5)]
+    >>> summary = vn.Summary()
+    >>> for batch in vn.read_batches(b"".join(packets), batch_bytes=30):
+    ...     summary.add(batch)
+    >>> (kind,) = summary.counts
+    >>> summary.counts[kind], summary.time(kind).rate, summary.time(kind).span
+    (5, 200.0, (0, 20000000))
+    """
+
+    def __init__(self) -> None:
+        self.size = 0  #: bytes read
+        self.counts: dict[str, int] = {}  #: records by kind
+        self.fields: dict[str, tuple[tuple[str, str], ...]] = {}  #: as `Log.fields`
+        self._by_reason: _Rejections = {}
+        self._clocks: dict[str, tuple[str | None, str]] = {}  # source and unit by kind
+        # by kind: the first and the last finite time, and the distinct intervals between
+        # consecutive ones with their counts
+        self._times: dict[str, tuple[Any, Any, np.ndarray, np.ndarray]] = {}
+
+    def add(self, batch: Log) -> None:
+        """Count a batch in."""
+        self.size = batch.size
+        _rejected_by_reason(batch.rejected, self._by_reason)
+        for kind, records in batch.messages.items():
+            self.counts[kind] = self.counts.get(kind, 0) + len(records)
+            self.fields[kind] = _merged_fields(self.fields.get(kind, ()), batch.fields[kind])
+            time = record_time(records, batch.fields[kind])
+            if time.source is not None or kind not in self._clocks:
+                self._clocks[kind] = (time.source, time.unit)
+            if time.values is None:
+                continue
+            t = time.values
+            t = t[np.isfinite(t)] if t.dtype.kind == "f" else t
+            if not len(t):
+                continue
+            if kind not in self._times:
+                self._times[kind] = (t[0], None, np.empty(0, t.dtype), np.empty(0, np.int64))
+            first, last, values, counts = self._times[kind]
+            new, new_counts = np.unique(
+                np.diff(t if last is None else np.concatenate([[last], t])), return_counts=True
             )
-        return lines
+            values, at = np.unique(np.concatenate([values, new]), return_inverse=True)
+            merged = np.zeros(len(values), np.int64)
+            np.add.at(merged, at, np.concatenate([counts, new_counts]))
+            self._times[kind] = (first, t[-1], values, merged)
+
+    def time(self, kind: str) -> TimeSummary:
+        """The time of ``kind``'s records so far."""
+        source, unit = self._clocks[kind]
+        if kind not in self._times:
+            return TimeSummary(source, unit, None, None)
+        first, last, values, counts = self._times[kind]
+        return TimeSummary(source, unit, (first.item(), last.item()), _median(values, counts))
+
+    def rejections(self) -> list[str]:
+        """As `Log.rejections`, of the whole log so far."""
+        return _rejection_lines(self._by_reason)
 
 
 # a kind's records and their columns with units, as `Log` holds them
@@ -485,22 +584,26 @@ def _register_rows(rows: np.ndarray) -> _Kind:
 _CHUNK = 1 << 23
 
 
-def _chunks(source: str | os.PathLike[str] | IO[bytes] | bytes) -> Iterator[tuple[Any, int | None]]:
-    """The input in chunks, each with the total size when it is known."""
+def _chunks(
+    source: str | os.PathLike[str] | IO[bytes] | bytes, size: int | None = None
+) -> Iterator[tuple[Any, int | None]]:
+    """The input in chunks of ``size`` bytes (default `_CHUNK`), each with the total size
+    when it is known."""
+    size = size or _CHUNK
     if isinstance(source, bytes | bytearray | memoryview):
         data = memoryview(source).cast("B")
-        for start in range(0, len(data), _CHUNK):
-            yield data[start : start + _CHUNK], len(data)
+        for start in range(0, len(data), size):
+            yield data[start : start + size], len(data)
         return
     if hasattr(source, "read"):
-        while chunk := source.read(_CHUNK):
+        while chunk := source.read(size):
             yield chunk, None
         return
     with open(source, "rb") as f:
         total = os.fstat(f.fileno()).st_size
         # one buffer read into again and again: a fresh chunk each time would be
         # new memory, whose first touch costs about as much as parsing it
-        buf = memoryview(bytearray(_CHUNK))
+        buf = memoryview(bytearray(size))
         while n := f.readinto(buf):
             yield buf[:n], total
 
@@ -517,7 +620,10 @@ def read(
     ----------
     source : path, binary file object or bytes
         The captured output, e.g. a serial capture of ``$VNYMR`` lines. Files are
-        read in chunks of 8 MB, so memory holds the records, not the whole file.
+        read in chunks of 8 MB, so memory holds the records, not the whole file: for
+        a log whose records do not fit in memory (their arrays take about as many bytes
+        as the log's text), or to begin on the first records before the last are
+        read, use `read_batches`, which gives the same records batch by batch.
     allow_no_checksum : bool, default False
         Accept messages sent with checksums off (``*XX``); otherwise they are
         rejected, since nothing then protects their values.
@@ -549,7 +655,62 @@ def read(
         size += len(chunk)
         if progress is not None:
             progress(size, total)
-    parsed = reader.finish()
+    return _log(reader.finish(), size)
+
+
+def read_batches(
+    source: str | os.PathLike[str] | IO[bytes] | bytes,
+    allow_no_checksum: bool = False,
+    progress: Callable[[int, int | None], None] | None = None,
+    threads: int | None = None,
+    batch_bytes: int | None = None,
+) -> Iterator[Log]:
+    """Read a log of any size in batches of whole records, in bounded memory.
+
+    The parser goes on from batch to batch: a record cut by the end of a piece of input
+    is in the batch where it ends, and offsets, line numbers and rejected runs are those
+    of the whole input. Together the batches hold exactly the records and rejected runs
+    of `read`, in the same order.
+
+    Parameters
+    ----------
+    source, allow_no_checksum, progress, threads
+        As for `read`.
+    batch_bytes : int, optional
+        Bytes of input parsed per batch, 8 MB by default (a batch holds the records that
+        end in them).
+
+    Yields
+    ------
+    Log
+        The records of one batch by kind (a kind seen in an earlier batch may have none
+        in this one, and the ``serial_status`` and ``serial_count`` columns are those the
+        batch's own records carried) and its rejected runs; ``size`` is the bytes read so
+        far.
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> data = "".join(vn.format_ascii("YPR", [k, 0.0, 0.0]) for k in range(5)).encode()
+    >>> batches = list(vn.read_batches(data, batch_bytes=40))
+    >>> [b.messages["YPR"]["line"].tolist() for b in batches]
+    [[1], [2], [3], [4], [], [5]]
+    """
+    if batch_bytes is not None and batch_bytes < 1:
+        raise ValueError("batch_bytes must be at least 1")
+    reader = _ext.VnReader(allow_no_checksum, get_num_threads() if threads is None else threads)
+    size = 0
+    for chunk, total in _chunks(source, batch_bytes):
+        reader.feed(chunk)
+        size += len(chunk)
+        if progress is not None:
+            progress(size, total)
+        yield _log(reader.take(), size)
+    yield _log(reader.finish(), size)
+
+
+def _log(parsed: dict[Any, Any], size: int) -> Log:
+    """The `Log` of the extension's rows by kind."""
     raw_rejected = parsed.pop("rejected").view(_REJECTED_ROW)
     raw_binary = parsed.pop("binary")
     raw_trailers = parsed.pop("trailers")
@@ -996,10 +1157,7 @@ class RecordTime(NamedTuple):
     def rate(self) -> float | None:
         """1 / `interval`: in Hz for ns and s, else per unit of `values`; None if not
         positive (no time, one record, or times that do not increase)."""
-        dt = self.interval
-        if dt is None or not dt > 0:
-            return None
-        return (1e9 if self.unit == "ns" else 1.0) / dt
+        return _rate(self.interval, self.unit)
 
     @property
     def span(self) -> tuple[Any, Any] | None:
@@ -1008,6 +1166,42 @@ class RecordTime(NamedTuple):
             return None
         t = self.values[np.isfinite(self.values)] if self.values.dtype.kind == "f" else self.values
         return (t[0].item(), t[-1].item()) if len(t) else None
+
+
+def _rate(interval: float | None, unit: str) -> float | None:
+    """1 / ``interval``: in Hz for ns and s, else per unit; None if not positive."""
+    if interval is None or not interval > 0:
+        return None
+    return (1e9 if unit == "ns" else 1.0) / interval
+
+
+class TimeSummary(NamedTuple):
+    """The time of a kind's records without the records (`Summary.time`): what
+    `RecordTime` says of them, from a log read in batches."""
+
+    source: str | None  #: as `RecordTime.source`
+    unit: str  #: as `RecordTime.unit`
+    span: tuple[Any, Any] | None  #: as `RecordTime.span`
+    interval: float | None  #: as `RecordTime.interval`
+
+    @property
+    def rate(self) -> float | None:
+        """As `RecordTime.rate`."""
+        return _rate(self.interval, self.unit)
+
+
+def _merged_fields(
+    seen: tuple[tuple[str, str], ...], batch: tuple[tuple[str, str], ...]
+) -> tuple[tuple[str, str], ...]:
+    """The columns of a kind over batches: those of either, the trailers last in `TRAILERS`
+    order, as `read` gives them for the whole log."""
+    merged = [*seen, *(f for f in batch if f not in seen)]
+    trailers = [t for t, _ in TRAILERS]
+
+    def place(f: tuple[str, str]) -> int:
+        return len(merged) + trailers.index(f[0]) if f[0] in trailers else merged.index(f)
+
+    return tuple(sorted(merged, key=place))
 
 
 def record_time(records: np.ndarray, fields: tuple[tuple[str, str], ...]) -> RecordTime:

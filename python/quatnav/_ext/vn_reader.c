@@ -3,7 +3,11 @@
  * chunks into arrays (quatnav.vn.read); threads defaults to the number
  * set_num_threads set. feed(data) parses a chunk without the GIL (large
  * chunks on up to `threads` threads); finish() returns the rows by kind
- * (collected_dict of vn_records.h).
+ * (collected_dict of vn_records.h). take() returns the rows collected so far
+ * and goes on: the parser keeps its state (a record cut by the chunk's end,
+ * line and offset, the binary layouts known), so the rows of every take()
+ * and the finish() are, in order, those one finish() would give
+ * (quatnav.vn.read_batches).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -103,12 +107,25 @@ static PyObject *VnReader_finish(VnReader *self, PyObject *noargs)
     return d;
 }
 
+static PyObject *VnReader_take(VnReader *self, PyObject *noargs)
+{
+    (void)noargs;
+    if (self->c == NULL || self->busy) {
+        PyErr_SetString(PyExc_RuntimeError,
+                        self->busy ? "VnReader is in use" : "VnReader not initialized or finished");
+        return NULL;
+    }
+    return collected_dict(self->c); /* takes the rows, keeps the kinds and layouts */
+}
+
 static PyMethodDef VnReader_methods[] = {
     {"feed", (PyCFunction)VnReader_feed, METH_VARARGS, "feed(data): parse a chunk"},
     {"finish", (PyCFunction)VnReader_finish, METH_NOARGS,
      "the end of the input: {(header, register): rows, 'binary': [(kind, fields, rows, "
      "[(field, entry rows)])], "
      "'rejected': rows}"},
+    {"take", (PyCFunction)VnReader_take, METH_NOARGS,
+     "the rows so far, as finish() gives them, emptied; the parser goes on"},
     {NULL, NULL, 0, NULL},
 };
 
