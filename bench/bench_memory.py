@@ -35,7 +35,11 @@ write(table(log.messages[kind], ["ypr"], True, log.fields[kind]), Path(sys.argv[
 
 
 def run(args: list[str]) -> tuple[float, float]:
-    """Seconds and peak resident MB of a child process."""
+    """Seconds and peak resident MB of a child process.
+
+    Linux starts a child's ``ru_maxrss`` at its parent's resident size when it forks, so
+    this process holds no more than a piece of a log at any time.
+    """
     start = time.perf_counter()
     child = subprocess.Popen(args, stdout=subprocess.DEVNULL)
     _, status, usage = os.wait4(child.pid, 0)
@@ -61,8 +65,9 @@ def main() -> None:
         folder = Path(tmp)
         log, small = folder / "large.log", folder / "small.log"
         size = write_log(log, int(gb * 1e9))
-        with open(log, "rb") as f:
-            small.write_bytes(f.read(1 << 28))
+        with open(log, "rb") as f, open(small, "wb") as g:
+            for _ in range(32):  # 256 MB in pieces: this process stays small (see run)
+                g.write(f.read(1 << 23))
         small_size = small.stat().st_size
         print(f"bench_memory: {size / 1e9:.2f} GB of $VNYMR lines; target <= {TARGET_MB} MB")
         worst = 0.0
