@@ -452,3 +452,23 @@ def test_summary_median_interval_is_that_of_the_whole_log(n: int) -> None:
         time = summary.time(kind)
         assert time.interval == whole.time(kind).interval and time.rate == whole.time(kind).rate
         assert time.span == whole.time(kind).span and summary.counts[kind] == n
+
+
+def test_parquet_row_groups_hold_the_whole_conversion(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import pyarrow.parquet as pq
+
+    from quatnav import _convert
+
+    log = tmp_path / "mixed.log"
+    log.write_bytes(mixed_log())
+    expected = tmp_path / "whole.parquet"
+    whole_conversion(log.read_bytes(), expected, ["ypr", "quat"])
+    monkeypatch.setattr(_convert, "_ROW_GROUP", 5)
+    out = tmp_path / "groups.parquet"
+    convert(log, out, ["ypr", "quat"], True, batch_bytes=100)
+    meta = pq.ParquetFile(out).metadata
+    groups = [meta.row_group(k).num_rows for k in range(meta.num_row_groups)]
+    assert len(groups) > 1 and min(groups[:-1]) >= 5 and sum(groups) == 12
+    pd.testing.assert_frame_equal(pd.read_parquet(out), pd.read_parquet(expected))

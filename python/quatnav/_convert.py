@@ -276,6 +276,8 @@ def write(cols: dict[str, np.ndarray], out: Path) -> None:
 
 
 _SUFFIXES = (".csv", ".npz", ".parquet")
+# rows of a Parquet row group: batches are gathered, since small groups write slowly
+_ROW_GROUP = 1 << 20
 
 
 class Sink:
@@ -285,10 +287,11 @@ class Sink:
     `commit` renames it to ``out`` (`os.replace`) once it is complete. Leaving the
     ``with`` block without `commit` (an error, Ctrl-C, SIGTERM turned into an exception)
     removes it: ``out`` is then untouched, absent or as it was. CSV is appended table by
-    table and Parquet written as one row group per table, so memory holds one table;
-    NPZ (a zip of whole arrays, which `numpy.savez` cannot append to) holds every table
-    until `commit`. The result is that of one table of all the rows: CSV and NPZ the
-    same bytes, Parquet the same columns and values.
+    table and Parquet written in row groups of about a million rows (`_ROW_GROUP`), so
+    memory holds a table or a row group; NPZ (a zip of whole arrays, which `numpy.savez`
+    cannot append to) holds every table until `commit`. The result is that of one table
+    of all the rows: CSV and NPZ the same bytes and arrays, Parquet the same columns and
+    values.
     """
 
     def __init__(self, out: Path) -> None:
@@ -309,6 +312,7 @@ class Sink:
         self.parquet: Any = None
         self.held: list[dict[str, np.ndarray]] = []  # NPZ, and a first table of no rows
         self.written = False
+        self.pending: list[Any] = []  # Parquet tables not yet in a row group
 
     def __enter__(self) -> Sink:
         try:
@@ -368,7 +372,17 @@ class Sink:
             table = pa.Table.from_pandas(pd.DataFrame(cols), preserve_index=False)
             if self.parquet is None:
                 self.parquet = pq.ParquetWriter(self.temp, table.schema)
-            self.parquet.write_table(table)
+            self.pending.append(table)
+            if sum(len(t) for t in self.pending) >= _ROW_GROUP:
+                self._flush()
+
+    def _flush(self) -> None:
+        """The pending tables as one row group."""
+        import pyarrow as pa
+
+        if self.pending:
+            self.parquet.write_table(pa.concat_tables(self.pending))
+            self.pending = []
 
     def _close(self) -> None:
         file, parquet, self.file, self.parquet = self.file, self.parquet, None, None
@@ -385,6 +399,8 @@ class Sink:
                 np.savez(self.temp, **_concatenated(self.held))
             elif not self.written and self.held:
                 self._append(self.held[0])
+            if self.parquet is not None:
+                self._flush()
             self._close()
             os.replace(self.temp, self.out)
         except OSError as e:
