@@ -23,7 +23,7 @@ export QUATNAV_VECTORNAV_DATA
 # meson-python's editable install calls meson and ninja from the environment
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all venv demo test test-c test-neon test-py fuzz lint bench reference clean
+.PHONY: all venv demo test test-c test-neon test-py fuzz fuzz-long fuzz-merge lint bench reference clean
 
 all: venv
 
@@ -103,24 +103,49 @@ test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitud
 	else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-100 capture tests skipped"; \
 	$(BUILD)/test_vn && $(BUILD)/test_vn_portable | tail -1; fi
 
-# libFuzzer on the stream parser under ASan+UBSan, from the committed corpus (c/fuzz/corpus);
-# needs clang (Debian package clang), which .ci/run installs. FUZZ_SECONDS=600 for a longer run.
-# Then a quarter as long on the portable line scan (QN_NO_SIMD), from the corpus grown so far.
-FUZZ_SECONDS ?= 60
+# libFuzzer under ASan+UBSan, one target per file of c/fuzz/ (the stream on raw bytes, on the
+# portable line scan (QN_NO_SIMD) too; binary packets and ASCII sentences built valid with
+# mutated contents; the other entry points), each FUZZ_SECONDS from its committed corpus
+# c/fuzz/corpus/<target>/ (the portable build from fuzz_vn's) and what it grew so far in
+# $(BUILD)/fuzz-corpus/; needs clang (Debian package clang), which .ci/run installs.
+# make fuzz-long: an hour each; make fuzz-merge: of what the runs grew, the inputs that reach
+# coverage the committed corpus does not (libFuzzer -merge=1), into it.
+FUZZ_SECONDS ?= 12
 CLANG ?= clang
 FUZZ_FLAGS = -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Ic/include
+FUZZ_TARGETS := fuzz_vn fuzz_vn_portable fuzz_vn_binary fuzz_vn_ascii fuzz_vn_entry
+FUZZ_RUN = -max_len=4096 -timeout=10 -artifact_prefix=$(BUILD)/
+
+$(BUILD)/fuzz_vn_portable: c/fuzz/fuzz_vn.c c/fuzz/fuzz_vn_checks.h $(VN_DEPS)
+	@mkdir -p $(BUILD)
+	$(CLANG) $(FUZZ_FLAGS) -DQN_NO_SIMD $< $(VN_SRC) -o $@
+
+$(BUILD)/fuzz_%: c/fuzz/fuzz_%.c c/fuzz/fuzz_vn_checks.h $(VN_DEPS)
+	@mkdir -p $(BUILD)
+	$(CLANG) $(FUZZ_FLAGS) $< $(VN_SRC) -o $@
+
 fuzz:
 	@if command -v $(CLANG) >/dev/null 2>&1; then \
-	    mkdir -p $(BUILD)/fuzz-corpus && \
-	    $(CLANG) $(FUZZ_FLAGS) c/fuzz/fuzz_vn.c $(VN_SRC) -o $(BUILD)/fuzz_vn && \
-	    $(CLANG) $(FUZZ_FLAGS) -DQN_NO_SIMD c/fuzz/fuzz_vn.c $(VN_SRC) \
-	        -o $(BUILD)/fuzz_vn_portable && \
-	    for f in fuzz_vn:$(FUZZ_SECONDS) fuzz_vn_portable:$$(( $(FUZZ_SECONDS) / 4 )); do \
-	        $(BUILD)/$${f%%:*} -max_total_time=$${f##*:} -max_len=4096 -timeout=10 \
-	            $(BUILD)/fuzz-corpus c/fuzz/corpus > $(BUILD)/fuzz.log 2>&1; rc=$$?; \
-	        echo "$${f%%:*}:"; tail -3 $(BUILD)/fuzz.log; [ $$rc -eq 0 ] || exit $$rc; \
+	    $(MAKE) --no-print-directory $(addprefix $(BUILD)/,$(FUZZ_TARGETS)) && \
+	    for t in $(FUZZ_TARGETS); do \
+	        mkdir -p $(BUILD)/fuzz-corpus/$$t && \
+	        $(BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) $(FUZZ_RUN) $(BUILD)/fuzz-corpus/$$t \
+	            c/fuzz/corpus/$${t%_portable} > $(BUILD)/fuzz.log 2>&1; rc=$$?; \
+	        if [ $$rc -ne 0 ]; then tail -40 $(BUILD)/fuzz.log; exit $$rc; fi; \
+	        echo "$$t: $$(grep -E 'DONE|^Done' $(BUILD)/fuzz.log | tr -s ' ' | tr '\n' ' ')"; \
 	    done; \
 	else echo "fuzz: $(CLANG) not found (Debian package clang); the fuzzing step is skipped"; fi
+
+fuzz-long:
+	$(MAKE) fuzz FUZZ_SECONDS=3600
+
+fuzz-merge: $(addprefix $(BUILD)/,$(FUZZ_TARGETS))
+	for t in $(filter-out fuzz_vn_portable,$(FUZZ_TARGETS)); do \
+	    mkdir -p c/fuzz/corpus/$$t $(BUILD)/fuzz-corpus/$$t && \
+	    $(BUILD)/$$t -merge=1 $(FUZZ_RUN) c/fuzz/corpus/$$t $(BUILD)/fuzz-corpus/$$t \
+	        > $(BUILD)/fuzz.log 2>&1 || exit 1; \
+	    echo "$$t: $$(ls c/fuzz/corpus/$$t | wc -l) inputs"; \
+	done
 
 test-py: venv lint
 	$(PY) -m pytest -q
