@@ -16,31 +16,6 @@
 #include <math.h>
 #include <stdio.h>
 
-typedef struct {
-    const uint8_t *p;
-    size_t n;
-} input;
-
-static unsigned take_byte(input *in)
-{
-    unsigned b = 0;
-    if (in->n > 0) {
-        b = in->p[0];
-        in->p++;
-        in->n--;
-    }
-    return b;
-}
-
-static unsigned long long take_bits(input *in, int bytes)
-{
-    unsigned long long v = 0;
-    int b;
-    for (b = 0; b < bytes; b++)
-        v |= (unsigned long long)take_byte(in) << (8 * b);
-    return v;
-}
-
 /* a finite double from 8 input bytes */
 static double take_double(input *in)
 {

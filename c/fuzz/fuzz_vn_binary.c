@@ -11,33 +11,6 @@
  */
 #include "fuzz_vn_checks.h"
 
-/* the input, read from the front; past its end every byte reads as 0 */
-typedef struct {
-    const uint8_t *p;
-    size_t n;
-} input;
-
-static unsigned take_byte(input *in)
-{
-    unsigned b = 0;
-    if (in->n > 0) {
-        b = in->p[0];
-        in->p++;
-        in->n--;
-    }
-    return b;
-}
-
-/* width little-endian bytes of the input */
-static unsigned long long take_bits(input *in, int width)
-{
-    unsigned long long v = 0;
-    int b;
-    for (b = 0; b < width; b++)
-        v |= (unsigned long long)take_byte(in) << (8 * b);
-    return v;
-}
-
 /* a value of type from the input: floats from their bits (a NaN as 0, since
  * it need not come back with its bits), integers sign-extended like the wire */
 static void take_value(input *in, qn_vn_wire_type type, double *floats, size_t *nf,

@@ -274,4 +274,31 @@ static void check_stream(const unsigned char *data, size_t size, size_t chunk)
     }
 }
 
+/* the input, read from the front; past its end every byte reads as 0 */
+typedef struct {
+    const uint8_t *p;
+    size_t n;
+} input;
+
+static inline unsigned take_byte(input *in)
+{
+    unsigned b = 0;
+    if (in->n > 0) {
+        b = in->p[0];
+        in->p++;
+        in->n--;
+    }
+    return b;
+}
+
+/* width little-endian bytes of the input */
+static inline unsigned long long take_bits(input *in, int width)
+{
+    unsigned long long v = 0;
+    int b;
+    for (b = 0; b < width; b++)
+        v |= (unsigned long long)take_byte(in) << (8 * b);
+    return v;
+}
+
 #endif
