@@ -27,6 +27,31 @@ import quatnav.vn as vn
 from quatnav import _ext
 
 
+def _while_the_count_changes(
+    counts: list[int], pause: float, work: list[Callable[[], None]]
+) -> None:
+    """Runs each of ``work`` on a thread of its own while another sets the thread count
+    to ``counts`` over and over (``pause`` seconds apart), until all of them are done."""
+    stop = threading.Event()
+
+    def change_threads() -> None:
+        for n in itertools.cycle(counts):
+            if stop.is_set():
+                return
+            qn.set_num_threads(n)
+            time.sleep(pause)
+
+    changer = threading.Thread(target=change_threads)
+    workers = [threading.Thread(target=w) for w in work]
+    changer.start()
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    stop.set()
+    changer.join()
+
+
 def test_batch_isa_and_threads_from_the_environment() -> None:
     assert _ext.batch_isa() in {"avx512", "avx2+fma", "neon", "scalar"}
     code = "import quatnav as qn; print(qn.get_num_threads(), qn.quat_to_ypr([0, 0, 0, 1]))"
@@ -116,14 +141,7 @@ def test_threads_at_once_give_the_single_thread_results(
     assert len(expected["read binary"].messages) == 1
     assert len(expected["read ascii"].rejected) > 0
 
-    stop = threading.Event()
     failures: list[str] = []
-
-    def change_threads() -> None:
-        counts = itertools.cycle([1, 2, 7, 3, 64, 1, 4, 2])
-        while not stop.is_set():
-            qn.set_num_threads(next(counts))
-            time.sleep(0.0005)
 
     def run(name: str) -> None:
         try:
@@ -139,15 +157,9 @@ def test_threads_at_once_give_the_single_thread_results(
         except Exception as e:  # reported as a failure below
             failures.append(f"{name}: {e!r}")
 
-    changer = threading.Thread(target=change_threads)
-    workers = [threading.Thread(target=run, args=(name,)) for name in tasks]
-    changer.start()
-    for w in workers:
-        w.start()
-    for w in workers:
-        w.join()
-    stop.set()
-    changer.join()
+    _while_the_count_changes(
+        [1, 2, 7, 3, 64, 1, 4, 2], 0.0005, [lambda name=name: run(name) for name in tasks]
+    )
     assert failures == []
 
 
@@ -160,27 +172,12 @@ def test_the_count_changing_under_running_loops(
     q = random_quats(_BATCH, np.float32)
     threads(1)
     expected = qn.quat_to_ypr(q).tobytes()
-    stop = threading.Event()
     wrong: list[int] = []
-
-    def change_threads() -> None:
-        for n in itertools.cycle([2, 64, 1, 5, 3, 8]):
-            if stop.is_set():
-                return
-            qn.set_num_threads(n)
 
     def run() -> None:
         wrong.extend(k for k in range(60) if qn.quat_to_ypr(q).tobytes() != expected)
 
-    changer = threading.Thread(target=change_threads)
-    changer.start()
-    pair = [threading.Thread(target=run) for _ in range(2)]
-    for t in pair:
-        t.start()
-    for t in pair:
-        t.join()
-    stop.set()
-    changer.join()
+    _while_the_count_changes([2, 64, 1, 5, 3, 8], 0.0, [run, run])
     assert wrong == []
 
 
