@@ -515,6 +515,8 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
     "multiply": (qn.multiply, ("quat", "quat")),
     "to_body": (qn.to_body, ("quat", "vec")),
     "to_ref": (qn.to_ref, ("quat", "vec")),
+    "normalize": (qn.normalize, ("quat",)),
+    "conjugate": (qn.conjugate, ("quat",)),
 }
 
 

@@ -196,6 +196,42 @@ QN_VFN void QN_V(dcm_to_quat_block)(const QN_REAL *in, QN_REAL *out)
     QN_V_FIX_OUT(QN_QUAT, out);
 }
 
+/* q/|q| in each lane, as qn_normalize computes it where scale_norm2 leaves q as it is; the
+ * lanes it would rescale or reject are returned as a bit mask (for the single-value
+ * function) */
+QN_VFN int QN_V(unit4)(VR *x, VR *y, VR *z, VR *w)
+{
+    VR n2 = V_ADD(V_ADD(V_ADD(V_MUL(*x, *x), V_MUL(*y, *y)), V_MUL(*z, *z)), V_MUL(*w, *w));
+    VR k = V_DIV(QN_VC(1), V_SQRT(n2));
+    *x = V_MUL(*x, k);
+    *y = V_MUL(*y, k);
+    *z = V_MUL(*z, k);
+    *w = V_MUL(*w, k);
+    return QN_V_OFF_RANGE(n2);
+}
+
+/* mirrors qn_normalize */
+QN_VFN void QN_V(normalize_block)(const QN_REAL *in, QN_REAL *out)
+{
+    VR x, y, z, w;
+    QN_QUAT fix[QN_W];
+    int slow, l;
+    QN_V(load4)(in, &x, &y, &z, &w);
+    slow = QN_V(unit4)(&x, &y, &z, &w);
+    QN_V_FIX_IN(QN_S(qn_normalize)(QN_V_AT(QN_QUAT, in)));
+    QN_V(store4)(out, x, y, z, w);
+    QN_V_FIX_OUT(QN_QUAT, out);
+}
+
+/* mirrors qn_conjugate: the sign of x, y, z flipped (of a NaN too) */
+QN_VFN void QN_V(conjugate_block)(const QN_REAL *in, QN_REAL *out)
+{
+    const VM all = V_EQ(QN_VC(0), QN_VC(0));
+    VR x, y, z, w;
+    QN_V(load4)(in, &x, &y, &z, &w);
+    QN_V(store4)(out, V_NEG_IF(all, x), V_NEG_IF(all, y), V_NEG_IF(all, z), w);
+}
+
 /* mirrors qn_multiply */
 QN_VFN void QN_V(multiply_block)(const QN_REAL *pin, const QN_REAL *qin, QN_REAL *out)
 {
@@ -277,6 +313,8 @@ QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3)
 QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4)
 QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9)
 QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4)
+QN_V_DRIVER1(normalize_n, QN_V(normalize_block), 4, 4)
+QN_V_DRIVER1(conjugate_n, QN_V(conjugate_block), 4, 4)
 
 /* two inputs of 4 and NI reals, an output of NO reals per element */
 #define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_)                                                   \

@@ -24,10 +24,11 @@ typedef struct {
 } QN_S(sb_inputs);
 
 /* the first differences found, per function */
-static long QN_S(sb_mismatch)[7];
-static const char *const QN_S(sb_names)[7] = {"quat_to_ypr_n", "ypr_to_quat_n", "quat_to_dcm_n",
-                                        "dcm_to_quat_n", "multiply_n",    "to_body_n",
-                                        "to_ref_n"};
+static const char *const QN_S(sb_names)[] = {
+    "quat_to_ypr_n", "ypr_to_quat_n", "quat_to_dcm_n", "dcm_to_quat_n", "multiply_n",
+    "to_body_n",     "to_ref_n",      "normalize_n",   "conjugate_n"};
+#define SB_FUNCTIONS ((int)(sizeof QN_S(sb_names) / sizeof QN_S(sb_names)[0]))
+static long QN_S(sb_mismatch)[SB_FUNCTIONS];
 
 #define SB_COMPARE(K, T, batch, single, n)                                                    \
     do {                                                                                       \
@@ -43,7 +44,7 @@ static const char *const QN_S(sb_names)[7] = {"quat_to_ypr_n", "ypr_to_quat_n", 
         }                                                                                      \
     } while (0)
 
-/* all seven batch functions over the first n inputs of in */
+/* all the batch functions over the first n inputs of in */
 static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
 {
     SB_COMPARE(0, SB_YPR, QN_S(qn_quat_to_ypr_n)(in->q, got_, n), QN_S(qn_quat_to_ypr)(in->q[i_]),
@@ -60,6 +61,8 @@ static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
                QN_S(qn_to_body)(in->q[i_], in->v[i_]), n);
     SB_COMPARE(6, SB_VEC3, QN_S(qn_to_ref_n)(in->q, in->v, got_, n),
                QN_S(qn_to_ref)(in->q[i_], in->v[i_]), n);
+    SB_COMPARE(7, SB_QUAT, QN_S(qn_normalize_n)(in->q, got_, n), QN_S(qn_normalize)(in->q[i_]), n);
+    SB_COMPARE(8, SB_QUAT, QN_S(qn_conjugate_n)(in->q, got_, n), QN_S(qn_conjugate)(in->q[i_]), n);
 }
 
 /* ---- random inputs ---------------------------------------------------------- */
@@ -206,12 +209,12 @@ static void QN_S(test_scalar_batch)(const char *dir)
         QN_S(sb_random)(&in);
         QN_S(sb_run)(&in, SB_CHUNK - (size_t)(done / SB_CHUNK % 7)); /* tails of each length */
     }
-    for (k = 0; k < 7; k++)
+    for (k = 0; k < SB_FUNCTIONS; k++)
         same &= QN_S(sb_mismatch)[k] == 0;
     printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
            same ? "the same bits" : "DIFFERENT", SB_RANDOM);
-    for (k = 0; k < 7; k++)
+    for (k = 0; k < SB_FUNCTIONS; k++)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
 }
 
@@ -220,5 +223,6 @@ static void QN_S(test_scalar_batch)(const char *dir)
 #undef SB_YPR
 #undef SB_DCM
 #undef SB_CHUNK
+#undef SB_FUNCTIONS
 #undef SB_RANDOM
 #undef SB_COMPARE
