@@ -1,13 +1,17 @@
-"""Benchmark of the core conversions (``make bench``): quatnav against scipy, plain
-numpy, numpy-quaternion and the memory floor, for N = 10^3, 10^6, 10^7 in float64
-and float32.
+"""Benchmark of every elementwise array function (``make bench``): quatnav against the
+peers a user would pick instead where they have the function (scipy, numpy-quaternion,
+quaternionic, rowan), plain numpy for AN002's formulas, and the memory floor, for
+N = 10^3, 10^6, 10^7 in float64 and float32; then the targets of issue 14, each with
+its measured value.
 
-Every timing is the best of several repeats taken in this run, and what is
-reported is the ratio to the alternatives measured in the same run: the
-machine is shared, so only ratios mean anything. The memory floor is
-``np.copyto`` moving as many bytes as the conversion reads and writes; quatnav is
-timed writing a new array (as users call it) and into ``out=`` (no page faults of
-a fresh output).
+Every timing is the best of several repeats taken in this run, and what is reported
+is the ratio to the alternatives measured in the same run: the machine is shared, so
+only ratios mean anything. The memory floor is ``np.copyto`` moving as many bytes as
+the function reads and writes. quatnav is timed writing a new array (as users call it)
+and into ``out=`` (no page faults of a fresh output). The peers get their inputs in
+their own form (a scipy ``Rotation``, scalar-first arrays) made before the clock
+starts, so their times are the least a user of theirs pays. The peers are timed at
+10^3 and 10^6 only: at 10^7 some take minutes.
 """
 
 from __future__ import annotations
@@ -15,18 +19,27 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 import quaternion as npq
+import quaternionic as qc
+import rowan
 from scipy.spatial.transform import Rotation
 
 import quatnav as qn
 from quatnav import _ext
 
 SIZES = (10**3, 10**6, 10**7)
+PEER_SIZES = (10**3, 10**6)
+# the sequences of the issue's table, timed at every size; the targets time all 24
+SEQS_SHOWN = ("XYZ", "zxz")
+ALL_SEQS = tuple(_ext.quat_to_euler)
+
+Fn = Callable[[], object]
 
 
-def best_time(fn: Callable[[], object], repeat: int = 7, number: int = 1) -> float:
+def best_time(fn: Fn, repeat: int = 7, number: int = 1) -> float:
     """Best wall time of ``number`` calls of ``fn``, over ``repeat`` repeats, per call."""
     best = float("inf")
     for _ in range(repeat):
@@ -37,8 +50,9 @@ def best_time(fn: Callable[[], object], repeat: int = 7, number: int = 1) -> flo
     return best
 
 
-def best_times(fns: list[Callable[[], object]], repeat: int = 5) -> list[float]:
-    """Best wall time of each of ``fns``, called in turn ``repeat`` times."""
+def best_times(fns: list[Fn], repeat: int = 5) -> list[float]:
+    """Best wall time of each of ``fns``, called in turn ``repeat`` times, so that a load
+    that comes and goes hits all of them alike."""
     best = [float("inf")] * len(fns)
     for _ in range(repeat):
         for i, fn in enumerate(fns):
@@ -48,14 +62,14 @@ def best_times(fns: list[Callable[[], object]], repeat: int = 5) -> list[float]:
     return best
 
 
-def timed(fn: Callable[[], object], n: int) -> float:
+def timed(fn: Fn, n: int, repeat: int = 5) -> float:
     """best_time with enough calls per repeat for small n, fewer repeats for large."""
     if n <= 10**3:
         return best_time(fn, repeat=7, number=200)
-    return best_time(fn, repeat=5 if n <= 10**6 else 3)
+    return best_time(fn, repeat=repeat if n <= 10**6 else 3)
 
 
-# AN002's formulas written out in numpy, as a user without quatnav would.
+# AN002's formulas written out in numpy, as a user without a library would.
 def numpy_quat_to_ypr(q: np.ndarray) -> np.ndarray:
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     yaw = np.arctan2(2 * (q0 * q1 + q3 * q2), q3**2 - q2**2 - q1**2 + q0**2)
@@ -82,20 +96,16 @@ def numpy_quat_to_dcm(q: np.ndarray) -> np.ndarray:
 def numpy_dcm_to_quat(C: np.ndarray) -> np.ndarray:
     """AN002's formula (it breaks down near 180 degrees, where quatnav pivots)."""
     with np.errstate(invalid="ignore", divide="ignore"):
-        return _an002_dcm_to_quat(C)
-
-
-def _an002_dcm_to_quat(C: np.ndarray) -> np.ndarray:
-    q3 = 0.5 * np.sqrt(C[..., 0, 0] + C[..., 1, 1] + C[..., 2, 2] + 1)
-    return np.stack(
-        [
-            (C[..., 1, 2] - C[..., 2, 1]) / (4 * q3),
-            (C[..., 2, 0] - C[..., 0, 2]) / (4 * q3),
-            (C[..., 0, 1] - C[..., 1, 0]) / (4 * q3),
-            q3,
-        ],
-        axis=-1,
-    )
+        q3 = 0.5 * np.sqrt(C[..., 0, 0] + C[..., 1, 1] + C[..., 2, 2] + 1)
+        return np.stack(
+            [
+                (C[..., 1, 2] - C[..., 2, 1]) / (4 * q3),
+                (C[..., 2, 0] - C[..., 0, 2]) / (4 * q3),
+                (C[..., 0, 1] - C[..., 1, 0]) / (4 * q3),
+                q3,
+            ],
+            axis=-1,
+        )
 
 
 def numpy_ypr_to_quat(a: np.ndarray) -> np.ndarray:
@@ -126,212 +136,456 @@ def numpy_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     )
 
 
-def numpy_to_body(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return np.einsum("...ij,...j->...i", numpy_quat_to_dcm(q), v)
+def quiet(fn: Callable[[], object]) -> Fn:
+    """fn with scipy's gimbal-lock notices silenced."""
+
+    def call() -> object:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            return fn()
+
+    return call
 
 
-def scipy_euler(q: np.ndarray, seq: str) -> np.ndarray:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # scipy's gimbal-lock notice
-        return Rotation.from_quat(q).as_euler(seq)
+@dataclass
+class Case:
+    """One function: quatnav writing a new array, into ``out=``, the reals it reads and
+    writes per element (for the floor), and the peers that have the function."""
+
+    name: str
+    ours: Fn
+    into: Fn
+    moved: int
+    peers: dict[str, Fn] = field(default_factory=dict)
 
 
-def scalar_first(q: np.ndarray) -> np.ndarray:
-    return npq.as_quat_array(np.ascontiguousarray(q[..., [3, 0, 1, 2]], dtype=np.float64))
+class Inputs:
+    """The arguments of every case at one size and dtype, in quatnav's form and the
+    peers' (scalar-first copies in float64, scipy Rotations), made once."""
+
+    def __init__(self, n: int, dtype: type) -> None:
+        rng = np.random.default_rng(0)
+        self.n, self.dtype = n, dtype
+        self.q = qn.random(n, rng).astype(dtype)
+        self.p = qn.random(n, rng).astype(dtype)
+        self.v = rng.standard_normal((n, 3)).astype(dtype)
+        self.t = rng.random(n).astype(dtype)
+        self.dt = np.full(n, 0.01, dtype)
+        self.ypr = qn.quat_to_ypr(self.q)
+        self.C = qn.quat_to_dcm(self.q)
+        self.rotvec = qn.quat_to_rotvec(self.q)
+        self.axis, self.angle = qn.quat_to_axis_angle(self.q)
+        self.mrp = qn.quat_to_mrp(self.q)
+        self.gibbs = qn.quat_to_gibbs(self.q)
+        self.qdot = qn.quat_rate(self.q, self.v)
+        self.euler = {s: qn.quat_to_euler(self.q, s) for s in ALL_SEQS}
+        self.r, self.rp = Rotation.from_quat(self.q), Rotation.from_quat(self.p)
+        self.C_scipy = np.ascontiguousarray(self.C.transpose(0, 2, 1))  # body to reference
+        self.wq = np.ascontiguousarray(self.q[:, [3, 0, 1, 2]], dtype=np.float64)
+        self.wp = np.ascontiguousarray(self.p[:, [3, 0, 1, 2]], dtype=np.float64)
+        self.nq, self.np_ = npq.as_quat_array(self.wq), npq.as_quat_array(self.wp)
+        self.cq, self.cp = qc.array(self.wq), qc.array(self.wp)
+        self.out3 = np.empty((n, 3), dtype)
+        self.out4 = np.empty((n, 4), dtype)
+        self.out33 = np.empty((n, 3, 3), dtype)
+        self.out1 = np.empty(n, dtype)
 
 
-# numbers read and written per element, for the memory floor
-MOVED = {
-    "quat_to_ypr": 4 + 3,
-    "quat_to_dcm": 4 + 9,
-    "dcm_to_quat": 9 + 4,
-    "ypr_to_quat": 3 + 4,
-    "multiply": 8 + 4,
-    "to_body": 7 + 3,
-    "quat_to_euler XYZ": 4 + 3,
-    "quat_to_euler zxz": 4 + 3,
-    "euler_to_quat XYZ": 3 + 4,
-    "quat_to_mrp": 4 + 3,
-}
+def euler_cases(x: Inputs, seqs: tuple[str, ...]) -> list[Case]:
+    out = []
+    for s in seqs:
+        a = x.euler[s]
+        rowan_seq = (s.lower(), "extrinsic" if s.islower() else "intrinsic")
+        out += [
+            Case(
+                f"quat_to_euler {s}",
+                lambda s=s: qn.quat_to_euler(x.q, s),
+                lambda s=s: qn.quat_to_euler(x.q, s, out=x.out3),
+                4 + 3,
+                {
+                    "scipy": quiet(lambda s=s: x.r.as_euler(s)),
+                    "rowan": lambda c=rowan_seq: rowan.to_euler(x.wq, *c),
+                },
+            ),
+            Case(
+                f"euler_to_quat {s}",
+                lambda s=s, a=a: qn.euler_to_quat(a, s),
+                lambda s=s, a=a: qn.euler_to_quat(a, s, out=x.out4),
+                3 + 4,
+                {
+                    "scipy": lambda s=s, a=a: Rotation.from_euler(s, a).as_quat(),
+                    "rowan": lambda c=rowan_seq, a=a: rowan.from_euler(
+                        a[:, 0], a[:, 1], a[:, 2], *c
+                    ),
+                },
+            ),
+        ]
+    return out
 
-Case = tuple[str, Callable[[], object], Callable[[], object], dict[str, Callable[[], object]]]
 
-
-def cases(n: int, dtype: type) -> list[Case]:
-    """(name, quatnav call, quatnav call into out=, alternatives) at size n."""
-    rng = np.random.default_rng(0)
-    q = qn.random(n, rng).astype(dtype)
-    p = qn.random(n, rng).astype(dtype)
-    v = rng.standard_normal((n, 3)).astype(dtype)
-    ypr = qn.quat_to_ypr(q)
-    xyz = qn.quat_to_euler(q, "XYZ")
-    C = qn.quat_to_dcm(q)
-    r, rp = Rotation.from_quat(q), Rotation.from_quat(p)
-    C_scipy = np.ascontiguousarray(C.transpose(0, 2, 1))  # scipy's matrix maps body to reference
-    nq, np_ = scalar_first(q), scalar_first(p)
-    out3, out4, out33 = np.empty((n, 3), dtype), np.empty((n, 4), dtype), np.empty((n, 3, 3), dtype)
+def cases(x: Inputs) -> list[Case]:
+    """Every elementwise array function at the size and dtype of ``x``."""
+    q, p, v, t = x.q, x.p, x.v, x.t
     return [
-        (
+        Case(
             "quat_to_ypr",
             lambda: qn.quat_to_ypr(q),
-            lambda: qn.quat_to_ypr(q, out=out3),
+            lambda: qn.quat_to_ypr(q, out=x.out3),
+            4 + 3,
             {
-                "scipy": lambda: Rotation.from_quat(q).as_euler("ZYX"),
+                "scipy": lambda: x.r.as_euler("ZYX"),
+                "rowan": lambda: rowan.to_euler(x.wq, "zyx", "intrinsic"),
                 "numpy": lambda: numpy_quat_to_ypr(q),
             },
         ),
-        (
+        Case(
+            "ypr_to_quat",
+            lambda: qn.ypr_to_quat(x.ypr),
+            lambda: qn.ypr_to_quat(x.ypr, out=x.out4),
+            3 + 4,
+            {
+                "scipy": lambda: Rotation.from_euler("ZYX", x.ypr).as_quat(),
+                "rowan": lambda: rowan.from_euler(x.ypr[:, 0], x.ypr[:, 1], x.ypr[:, 2]),
+                "numpy": lambda: numpy_ypr_to_quat(x.ypr),
+            },
+        ),
+        Case(
             "quat_to_dcm",
             lambda: qn.quat_to_dcm(q),
-            lambda: qn.quat_to_dcm(q, out=out33),
+            lambda: qn.quat_to_dcm(q, out=x.out33),
+            4 + 9,
             {
-                "scipy": lambda: Rotation.from_quat(q).as_matrix(),
+                "scipy": lambda: x.r.as_matrix(),
+                "npquat": lambda: npq.as_rotation_matrix(x.nq),
+                "quaternionic": lambda: x.cq.to_rotation_matrix,
+                "rowan": lambda: rowan.to_matrix(x.wq),
                 "numpy": lambda: numpy_quat_to_dcm(q),
-                "npquat": lambda: npq.as_rotation_matrix(nq),
             },
         ),
-        (
+        Case(
             "dcm_to_quat",
-            lambda: qn.dcm_to_quat(C),
-            lambda: qn.dcm_to_quat(C, out=out4),
+            lambda: qn.dcm_to_quat(x.C),
+            lambda: qn.dcm_to_quat(x.C, out=x.out4),
+            9 + 4,
             {
-                "scipy": lambda: Rotation.from_matrix(C_scipy, assume_valid=True).as_quat(),
-                "numpy": lambda: numpy_dcm_to_quat(C),
-                "npquat": lambda: npq.from_rotation_matrix(C_scipy, nonorthogonal=False),
+                "scipy": lambda: Rotation.from_matrix(x.C_scipy, assume_valid=True).as_quat(),
+                "npquat": lambda: npq.from_rotation_matrix(x.C_scipy, nonorthogonal=False),
+                "quaternionic": lambda: qc.array.from_rotation_matrix(
+                    x.C_scipy, nonorthogonal=False
+                ),
+                "rowan": lambda: rowan.from_matrix(x.C_scipy, require_orthogonal=False),
+                "numpy": lambda: numpy_dcm_to_quat(x.C),
             },
         ),
-        (
-            "ypr_to_quat",
-            lambda: qn.ypr_to_quat(ypr),
-            lambda: qn.ypr_to_quat(ypr, out=out4),
+        Case(
+            "ypr_to_dcm",
+            lambda: qn.ypr_to_dcm(x.ypr),
+            lambda: qn.ypr_to_dcm(x.ypr, out=x.out33),
+            3 + 9,
+            {"scipy": lambda: Rotation.from_euler("ZYX", x.ypr).as_matrix()},
+        ),
+        Case(
+            "dcm_to_ypr",
+            lambda: qn.dcm_to_ypr(x.C),
+            lambda: qn.dcm_to_ypr(x.C, out=x.out3),
+            9 + 3,
+            {"scipy": quiet(lambda: Rotation.from_matrix(x.C_scipy).as_euler("ZYX"))},
+        ),
+        *euler_cases(x, SEQS_SHOWN),
+        Case(
+            "quat_to_rotvec",
+            lambda: qn.quat_to_rotvec(q),
+            lambda: qn.quat_to_rotvec(q, out=x.out3),
+            4 + 3,
             {
-                "scipy": lambda: Rotation.from_euler("ZYX", ypr).as_quat(),
-                "numpy": lambda: numpy_ypr_to_quat(ypr),
+                "scipy": lambda: x.r.as_rotvec(),
+                "npquat": lambda: npq.as_rotation_vector(x.nq),
+                "quaternionic": lambda: x.cq.to_rotation_vector,
             },
         ),
-        (
-            "multiply",
-            lambda: qn.multiply(p, q),
-            lambda: qn.multiply(p, q, out=out4),
+        Case(
+            "rotvec_to_quat",
+            lambda: qn.rotvec_to_quat(x.rotvec),
+            lambda: qn.rotvec_to_quat(x.rotvec, out=x.out4),
+            3 + 4,
             {
-                "scipy": lambda: r * rp,
-                "numpy": lambda: numpy_multiply(p, q),
-                "npquat": lambda: np_ * nq,
+                "scipy": lambda: Rotation.from_rotvec(x.rotvec).as_quat(),
+                "npquat": lambda: npq.from_rotation_vector(x.rotvec),
+                "quaternionic": lambda: qc.array.from_rotation_vector(x.rotvec),
             },
         ),
-        (
-            "to_body",
-            lambda: qn.to_body(q, v),
-            lambda: qn.to_body(q, v, out=out3),
-            {
-                "scipy": lambda: r.apply(v, inverse=True),
-                "numpy": lambda: numpy_to_body(q, v),
-            },
+        Case(
+            "quat_to_axis_angle",
+            lambda: qn.quat_to_axis_angle(q),
+            lambda: qn.quat_to_axis_angle(q, out=(x.out3, x.out1)),
+            4 + 4,
+            {"rowan": lambda: rowan.to_axis_angle(x.wq)},
         ),
-        # the other parameterizations, against scipy only (numpy has no one-liner for them)
-        (
-            "quat_to_euler XYZ",
-            lambda: qn.quat_to_euler(q, "XYZ"),
-            lambda: qn.quat_to_euler(q, "XYZ", out=out3),
-            {"scipy": lambda: scipy_euler(q, "XYZ")},
+        Case(
+            "axis_angle_to_quat",
+            lambda: qn.axis_angle_to_quat(x.axis, x.angle),
+            lambda: qn.axis_angle_to_quat(x.axis, x.angle, out=x.out4),
+            4 + 4,
+            {"rowan": lambda: rowan.from_axis_angle(x.axis, x.angle)},
         ),
-        (
-            "quat_to_euler zxz",
-            lambda: qn.quat_to_euler(q, "zxz"),
-            lambda: qn.quat_to_euler(q, "zxz", out=out3),
-            {"scipy": lambda: scipy_euler(q, "zxz")},
-        ),
-        (
-            "euler_to_quat XYZ",
-            lambda: qn.euler_to_quat(xyz, "XYZ"),
-            lambda: qn.euler_to_quat(xyz, "XYZ", out=out4),
-            {"scipy": lambda: Rotation.from_euler("XYZ", xyz).as_quat()},
-        ),
-        (
+        Case(
             "quat_to_mrp",
             lambda: qn.quat_to_mrp(q),
-            lambda: qn.quat_to_mrp(q, out=out3),
-            {"scipy": lambda: r.as_mrp()},
+            lambda: qn.quat_to_mrp(q, out=x.out3),
+            4 + 3,
+            {"scipy": lambda: x.r.as_mrp()},
+        ),
+        Case(
+            "mrp_to_quat",
+            lambda: qn.mrp_to_quat(x.mrp),
+            lambda: qn.mrp_to_quat(x.mrp, out=x.out4),
+            3 + 4,
+            {"scipy": lambda: Rotation.from_mrp(x.mrp).as_quat()},
+        ),
+        # no peer has Gibbs vectors: the floor alone
+        Case(
+            "quat_to_gibbs",
+            lambda: qn.quat_to_gibbs(q),
+            lambda: qn.quat_to_gibbs(q, out=x.out3),
+            4 + 3,
+        ),
+        Case(
+            "gibbs_to_quat",
+            lambda: qn.gibbs_to_quat(x.gibbs),
+            lambda: qn.gibbs_to_quat(x.gibbs, out=x.out4),
+            3 + 4,
+        ),
+        Case(
+            "multiply",
+            lambda: qn.multiply(p, q),
+            lambda: qn.multiply(p, q, out=x.out4),
+            8 + 4,
+            {
+                "scipy": lambda: x.r * x.rp,
+                "npquat": lambda: x.np_ * x.nq,
+                "quaternionic": lambda: x.cp * x.cq,
+                "rowan": lambda: rowan.multiply(x.wq, x.wp),
+                "numpy": lambda: numpy_multiply(p, q),
+            },
+        ),
+        Case(
+            "to_body",
+            lambda: qn.to_body(q, v),
+            lambda: qn.to_body(q, v, out=x.out3),
+            4 + 3 + 3,
+            {
+                "scipy": lambda: x.r.apply(v, inverse=True),
+                "rowan": lambda: rowan.rotate(rowan.conjugate(x.wq), v),
+            },
+        ),
+        Case(
+            "to_ref",
+            lambda: qn.to_ref(q, v),
+            lambda: qn.to_ref(q, v, out=x.out3),
+            4 + 3 + 3,
+            {
+                "scipy": lambda: x.r.apply(v),
+                # (its rotate(v) rotates every vector by every quaternion)
+                "quaternionic": lambda: (x.cq * qc.array.from_vector_part(v) * x.cq.conj()).vector,
+                "rowan": lambda: rowan.rotate(x.wq, v),
+            },
+        ),
+        Case(
+            "normalize",
+            lambda: qn.normalize(q),
+            lambda: qn.normalize(q, out=x.out4),
+            4 + 4,
+            {
+                "npquat": lambda: x.nq / np.abs(x.nq),
+                "quaternionic": lambda: x.cq.normalized,
+                "rowan": lambda: rowan.normalize(x.wq),
+            },
+        ),
+        Case(
+            "conjugate",
+            lambda: qn.conjugate(q),
+            lambda: qn.conjugate(q, out=x.out4),
+            4 + 4,
+            {
+                "scipy": lambda: x.r.inv(),
+                "npquat": lambda: np.conjugate(x.nq),
+                "quaternionic": lambda: x.cq.conjugate(),
+                "rowan": lambda: rowan.conjugate(x.wq),
+            },
+        ),
+        Case(
+            "angle_between",
+            lambda: qn.angle_between(p, q),
+            lambda: qn.angle_between(p, q, out=x.out1),
+            8 + 1,
+            {
+                "scipy": lambda: (x.rp.inv() * x.r).magnitude(),
+                "npquat": lambda: npq.rotation_intrinsic_distance(x.np_, x.nq),
+                "quaternionic": lambda: qc.distance.rotation.intrinsic(x.cp, x.cq),
+                "rowan": lambda: rowan.geometry.sym_intrinsic_distance(x.wp, x.wq),
+            },
+        ),
+        Case(
+            "slerp",
+            lambda: qn.slerp(p, q, t),
+            lambda: qn.slerp(p, q, t, out=x.out4),
+            8 + 1 + 4,
+            {
+                "npquat": lambda: np.slerp_vectorized(x.np_, x.nq, t),
+                "quaternionic": lambda: qc.slerp(x.cp, x.cq, t),
+                "rowan": lambda: rowan.interpolate.slerp(x.wp, x.wq, t),
+            },
+        ),
+        Case(
+            "quat_rate",
+            lambda: qn.quat_rate(q, v),
+            lambda: qn.quat_rate(q, v, out=x.out4),
+            4 + 3 + 4,
+            {"rowan": lambda: rowan.calculus.derivative(x.wq, v)},
+        ),
+        Case(
+            "body_rate",
+            lambda: qn.body_rate(q, x.qdot),
+            lambda: qn.body_rate(q, x.qdot, out=x.out3),
+            4 + 4 + 3,
+        ),
+        Case(
+            "propagate",
+            lambda: qn.propagate(q, v, x.dt),
+            lambda: qn.propagate(q, v, x.dt, out=x.out4),
+            4 + 3 + 1 + 4,
+            {"rowan": lambda: rowan.calculus.integrate(x.wq, v, x.dt[:, None])},
+        ),
+        Case(
+            "propagate rk4",
+            lambda: qn.propagate(q, v, x.dt, method="rk4"),
+            lambda: qn.propagate(q, v, x.dt, method="rk4", out=x.out4),
+            4 + 3 + 1 + 4,
         ),
     ]
 
 
-def floor_time(nbytes: int) -> float:
+def floor_time(nbytes: int, repeat: int = 5) -> float:
     """np.copyto moving nbytes: reading nbytes / 2 and writing as many."""
     src = np.ones(max(nbytes // 16, 1))
     dst = np.empty_like(src)
-    return timed(lambda: np.copyto(dst, src), len(src))
+    return best_time(
+        lambda: np.copyto(dst, src), repeat=repeat, number=200 if src.size < 10**4 else 1
+    )
 
 
-def targets(n: int = 10**6, repeat: int = 9) -> None:
-    """The ratios quatnav promises against scipy and the memory floor, at n, each pair
-    timed in turn (best of each), so that a load that comes and goes hits both sides
-    alike."""
-    print(f"\ntargets at N = {n:,} (timed in turn, best of {repeat}):")
-    c64 = {name: (ours, ours_out, alts) for name, ours, ours_out, alts in cases(n, np.float64)}
-    c32 = {name: (ours, ours_out) for name, ours, ours_out, _ in cases(n, np.float32)}
-    for name, want_scipy, want_floor in (
-        ("quat_to_ypr", 20, 3),
-        ("quat_to_dcm", 5, 2),
-        ("dcm_to_quat", 5, 2),
-    ):
-        ours, _, alts = c64[name]
-        src = np.ones(MOVED[name] * n // 2)
-        dst = np.empty_like(src)
-        t, t_scipy, t_floor = best_times(
-            [ours, alts["scipy"], lambda dst=dst, src=src: np.copyto(dst, src)], repeat=repeat
+Key = tuple[str, str]  # function, dtype
+
+
+def table() -> tuple[dict[Key, list[float]], dict[Key, str]]:
+    """The ns/element table at every size and dtype; returns our time per element at each
+    size, and the fastest peer at 10^6 (not plain numpy), by function and dtype."""
+    growth: dict[Key, list[float]] = {}
+    fastest: dict[Key, str] = {}
+    for dtype in (np.float64, np.float32):
+        for n in SIZES:
+            dt = np.dtype(dtype).name
+            print(f"\nN = {n:,}, {dt}")
+            print(
+                f"{'function':<20}{'ns/elem':>8}{'out=':>7}{'floor':>7}{'/floor':>7}  "
+                "peers: ns/elem (peer time / quatnav time)"
+            )
+            x = Inputs(n, dtype)
+            for c in cases(x):
+                t, t_out = timed(c.ours, n), timed(c.into, n)
+                t_floor = floor_time(c.moved * n * np.dtype(dtype).itemsize)
+                cells, best = [], float("inf")
+                for peer, fn in c.peers.items() if n in PEER_SIZES else ():
+                    t_peer = timed(fn, n, repeat=3)  # some peers take seconds at 10^6
+                    cells.append(f"{peer} {t_peer / n * 1e9:.1f} ({t_peer / t:.1f}x)")
+                    if n == 10**6 and peer != "numpy" and t_peer < best:
+                        best, fastest[c.name, dt] = t_peer, peer
+                growth.setdefault((c.name, dt), []).append(t / n)
+                print(
+                    f"{c.name:<20}{t / n * 1e9:8.2f}{t_out / n * 1e9:7.2f}{t_floor / n * 1e9:7.2f}"
+                    f"{t / t_floor:6.1f}x  " + "   ".join(cells)
+                )
+            del x
+    return growth, fastest
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "MISSED"
+
+
+def targets(
+    growth: dict[Key, list[float]], fastest: dict[Key, str], n: int = 10**6, repeat: int = 7
+) -> None:
+    """Issue 14's targets at n: each function, its fastest peer of the table, quat_to_ypr
+    and the floor timed in turn (best of each). For the Euler sequences the table does
+    not show, the peer is scipy, the fastest for the ones it shows."""
+    print(
+        f"\ntargets at N = {n:,}, new outputs, default threads (timed in turn, best of {repeat}):"
+    )
+    for dtype in (np.float64, np.float32):
+        dt = np.dtype(dtype).name
+        x = Inputs(n, dtype)
+        ypr = cases(x)[0]
+        print(f"\n  {dt}: >= 3x the fastest peer; <= 2x the memory floor")
+        for c in cases(x) + euler_cases(x, tuple(s for s in ALL_SEQS if s not in SEQS_SHOWN)):
+            src = np.ones(c.moved * n * np.dtype(dtype).itemsize // 16)
+            dst = np.empty_like(src)
+            fns = [c.ours, lambda dst=dst, src=src: np.copyto(dst, src), ypr.ours]
+            peer = fastest.get((c.name, dt), "scipy" if "scipy" in c.peers else None)
+            times = best_times(fns + ([c.peers[peer]] if peer else []), repeat=repeat)
+            t, t_floor, t_ypr = times[:3]
+            cells = [f"{t / t_floor:4.1f}x floor {verdict(t / t_floor <= 2):<6}"]
+            if peer:
+                ratio = times[3] / t
+                cells.append(f"{ratio:6.1f}x {peer:<12} {verdict(ratio >= 3):<6}")
+            else:
+                cells.append(f"{'(no peer has it)':<28}")
+            if c.name.startswith(("quat_to_euler", "euler_to_quat")):
+                cells.append(f"{t / t_ypr:4.2f}x quat_to_ypr (<= 1.5) {verdict(t / t_ypr <= 1.5)}")
+            elif c.name == "slerp":
+                cells.append(f"{t / t_ypr:4.2f}x quat_to_ypr (<= 3) {verdict(t / t_ypr <= 3)}")
+            print(f"  {c.name:<20}{t / n * 1e9:6.2f} ns  " + "  ".join(cells))
+        del x
+    print("\n  cost growth, ns/elem at 10^7 over 10^6 (target <= 1.5):")
+    for (name, dt), per in growth.items():
+        ratio = per[2] / per[1]
+        cells = f"{per[1] * 1e9:6.2f} -> {per[2] * 1e9:6.2f}  {ratio:4.2f}x {verdict(ratio <= 1.5)}"
+        print(f"    {name:<20}{dt:<8}{cells}")
+
+
+def single_call() -> None:
+    """One quaternion through the public function: the Python and gufunc overheads."""
+    one = qn.random(1, np.random.default_rng(1))[0]
+    four = np.ones(4)
+    t_deg, t_rad, t_gufunc, t_sqrt = (
+        t / 20000
+        for t in best_times(
+            [
+                lambda: [qn.quat_to_ypr(one, degrees=True) for _ in range(20000)],
+                lambda: [qn.quat_to_ypr(one) for _ in range(20000)],
+                lambda: [_ext.quat_to_ypr(one) for _ in range(20000)],
+                lambda: [np.sqrt(four) for _ in range(20000)],
+            ],
+            repeat=7,
         )
-        print(
-            f"  {name:<13} float64: {t_scipy / t:5.1f}x scipy (target >= {want_scipy}), "
-            f"{t / t_floor:4.1f}x the memory floor (target <= {want_floor})"
-        )
-    for name in ("quat_to_ypr", "quat_to_dcm", "dcm_to_quat", "ypr_to_quat", "multiply", "to_body"):
-        t64, t32, o64, o32 = best_times(
-            [c64[name][0], c32[name][0], c64[name][1], c32[name][1]], repeat=repeat
-        )
-        print(
-            f"  {name:<13} float32 throughput / float64: {t64 / t32:4.2f}x with a new output, "
-            f"{o64 / o32:4.2f}x into out= (target >= 1.5)"
-        )
+    )
+    t_scipy = best_time(lambda: Rotation.from_quat(one).as_euler("ZYX"), number=2000)
+    print(
+        f"\nsingle call: quat_to_ypr(q, degrees=True) {t_deg * 1e6:.2f} us (target <= 0.6: "
+        f"{verdict(t_deg <= 0.6e-6)}); without degrees {t_rad * 1e6:.2f} us; the bare gufunc "
+        f"{t_gufunc * 1e6:.2f} us; np.sqrt of 4 values {t_sqrt * 1e6:.2f} us; scipy "
+        f"{t_scipy * 1e6:.1f} us ({t_scipy / t_rad:.0f}x)"
+    )
 
 
 def main() -> None:
     print(
         f"quatnav batch code: {_ext.batch_isa()}, {qn.get_num_threads()} threads; "
-        "ratio = alternative time / quatnav time (new output);\n'out=' writes into an existing "
+        "ratio = peer time / quatnav time (new output);\n'out=' writes into an existing "
         "array; floor = np.copyto moving the same bytes; best of several repeats in this run"
     )
-    growth: dict[tuple[str, str], list[float]] = {}
-    for dtype in (np.float64, np.float32):
-        for n in SIZES:
-            print(f"\nN = {n:,}, {np.dtype(dtype).name}")
-            print(
-                f"{'operation':<18}{'ns/elem':>8}{'out=':>7}{'floor':>7}{'/floor':>7}  "
-                "alternatives: ns/elem (ratio)"
-            )
-            for name, ours, ours_out, alts in cases(n, dtype):
-                t, t_out = timed(ours, n), timed(ours_out, n)
-                t_floor = floor_time(MOVED[name] * n * np.dtype(dtype).itemsize)
-                cells = []
-                for alt, fn in alts.items():
-                    t_alt = timed(fn, n)
-                    cells.append(f"{alt} {t_alt / n * 1e9:7.1f} ({t_alt / t:5.1f}x)")
-                growth.setdefault((name, np.dtype(dtype).name), []).append(t / n)
-                print(
-                    f"{name:<18}{t / n * 1e9:8.2f}{t_out / n * 1e9:7.2f}{t_floor / n * 1e9:7.2f}"
-                    f"{t / t_floor:6.1f}x  " + "   ".join(cells)
-                )
-    print("\ncost growth with N (ns/elem at 10^3 -> 10^6 -> 10^7):")
-    for (name, dt), per in growth.items():
-        print(f"  {name:<18}{dt:<8}" + " -> ".join(f"{x * 1e9:.2f}" for x in per))
-    targets()
-    one = qn.random(1, np.random.default_rng(1))[0]
-    t_one = best_time(lambda: qn.quat_to_ypr(one), number=20000)
-    t_one_scipy = best_time(lambda: Rotation.from_quat(one).as_euler("ZYX"), number=2000)
-    print(
-        f"\nsingle quat_to_ypr call: quatnav {t_one * 1e6:.2f} us, scipy {t_one_scipy * 1e6:.1f} us"
-        f" ({t_one_scipy / t_one:.0f}x)"
-    )
+    targets(*table())
+    single_call()
 
 
 if __name__ == "__main__":

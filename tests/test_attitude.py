@@ -110,8 +110,12 @@ def test_quat_to_dcm_is_rotation_and_an002(dtype: type, q: np.ndarray) -> None:
 def test_dcm_to_quat_matches_an002_when_trace_positive(
     dtype: type, q: np.ndarray, quat_sign_err: Callable
 ) -> None:
+    # |w| raised to at least |v|, so that 4 w^2 > |q|^2: trace(C) > 0 (filtering for it
+    # with assume() discards so many examples that Hypothesis's health check fails)
+    q = q.copy()
+    q[3] = np.copysign(abs(q[3]) + np.linalg.norm(q[:3]), q[3])
     C = reference_dcm(q)
-    assume(np.trace(C) > 0)
+    assert np.trace(C) > 0
     got = qn.dcm_to_quat(cast(C, dtype))
     assert quat_sign_err(got, reference_dcm_to_quat(f64(cast(C, dtype)))) <= K * eps(dtype)
 

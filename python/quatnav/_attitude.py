@@ -168,7 +168,7 @@ def quat_to_ypr(q: ArrayLike, degrees: bool = False, out: Array | None = None) -
     >>> qn.quat_to_ypr(np.tile([0.0, 0.0, 0.0, 1.0], (2, 5, 1))).shape
     (2, 5, 3)
     """
-    return from_radians(_ext.quat_to_ypr(q, out=out), degrees)
+    return (_ext.quat_to_ypr_degrees if degrees else _ext.quat_to_ypr)(q, out=out)
 
 
 @gufunc(_ext.ypr_to_quat)
@@ -201,7 +201,7 @@ def ypr_to_quat(ypr: ArrayLike, degrees: bool = False, out: Array | None = None)
     >>> qn.ypr_to_quat([90, 0, 0], degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.ypr_to_quat(to_radians(ypr, degrees), out=out)
+    return (_ext.ypr_to_quat_degrees if degrees else _ext.ypr_to_quat)(ypr, out=out)
 
 
 @gufunc(_ext.quat_to_dcm)

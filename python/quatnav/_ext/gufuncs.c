@@ -79,11 +79,17 @@ typedef int qn_boolf;
 
 /* The core reports invalid input as NaN; the floating-point flags it raises on
  * the way (e.g. for a NaN input) would only make numpy warn about it again. So
- * each loop restores the flags it found, keeping those numpy raised before it. */
-#define BEGIN_LOOP                                                                             \
-    fexcept_t fp_flags_;                                                                       \
-    fegetexceptflag(&fp_flags_, FE_ALL_EXCEPT)
-#define END_LOOP fesetexceptflag(&fp_flags_, FE_ALL_EXCEPT)
+ * each loop clears the flags numpy warns of that it raised itself, keeping those
+ * raised before it. Testing the flags is cheap; saving and restoring them all
+ * (fegetexceptflag, fesetexceptflag) costs more than a small call's whole loop. */
+#define FP_WARNED (FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW | FE_UNDERFLOW)
+#define BEGIN_LOOP const int fp_before_ = fetestexcept(FP_WARNED)
+#define END_LOOP                                                                               \
+    do {                                                                                       \
+        const int fp_raised_ = fetestexcept(FP_WARNED) & ~fp_before_;                          \
+        if (fp_raised_)                                                                        \
+            feclearexcept(fp_raised_);                                                         \
+    } while (0)
 
 /* one input -> one output */
 #define LOOP_1_1(NAME, FN, IN, OUT)                                                            \
@@ -182,10 +188,44 @@ typedef int qn_boolf;
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
 #define BATCH_BUF 256
 
+/* A gufunc's static data (numpy's per-loop data pointer): the Euler sequence of
+ * the 24-sequence gufuncs, and which operands are angles in degrees: bit K for
+ * operand K, inputs first, in the "_degrees" twin of a gufunc (see DEGREES below). */
+typedef struct {
+    qn_euler_seq seq; /* first: the Euler loops read the data pointer as a sequence */
+    unsigned degrees;
+} loop_data;
+
 typedef struct {
     char **args;
     const npy_intp *steps;
+    unsigned degrees;
 } batch_ctx;
+
+/* Angles in degrees are converted a block (BATCH_BUF elements) at a time inside the
+ * loop, while the block is in cache: input K into its buffer, output K where it was
+ * written, by the products of numpy's radians and degrees (the same bits). */
+#define RAD_PER_DEG_ NPY_PI / 180.0
+#define RAD_PER_DEG_f NPY_PIf / 180.0f
+#define DEG_PER_RAD_ 180.0 / NPY_PI
+#define DEG_PER_RAD_f 180.0f / NPY_PIf
+#define SCALE_REALS(T, p, count, factor)                                                       \
+    do {                                                                                       \
+        T *r_ = (T *)(void *)(p);                                                              \
+        npy_intp i_;                                                                           \
+        for (i_ = 0; i_ < (npy_intp)(count); i_++)                                             \
+            r_[i_] *= (T)(factor);                                                             \
+    } while (0)
+/* after BATCH_IN of input K into buffer B (a degrees input is never passed packed) */
+#define DEGREES_IN(X, S, T, K, B)                                                              \
+    if (c->degrees >> (K) & 1)                                                                 \
+    SCALE_REALS(T, B, m * NREAL_##X, RAD_PER_DEG_##S)
+/* after the batch function wrote output K at p */
+#define DEGREES_OUT(X, S, T, K, p)                                                             \
+    if (c->degrees >> (K) & 1)                                                                 \
+    SCALE_REALS(T, p, m * NREAL_##X, DEG_PER_RAD_##S)
+/* whether operand K may be passed to the batch function as it is */
+#define PASS_AS_IS(X, T, K, core) (IS_PACKED(X, T, st[K], core) && !(c->degrees >> (K) & 1))
 
 /* input K of kind X from element j of the piece on: p##K, its own memory or buffer B */
 #define BATCH_AT(K) (c->args[K] + ((npy_intp)begin + j) * st[K]) /* steps may be negative */
@@ -208,6 +248,7 @@ typedef struct {
         (void)data;                                                                            \
         c.args = args;                                                                         \
         c.steps = steps;                                                                       \
+        c.degrees = data != NULL ? ((const loop_data *)data)->degrees : 0;                      \
         qn_parallel_for((size_t)dims[0], NAME##_piece, &c);                                    \
         END_LOOP;                                                                              \
     }
@@ -221,17 +262,19 @@ typedef struct {
     {                                                                                          \
         const batch_ctx *c = ctx;                                                              \
         const npy_intp *st = c->steps, *core0 = st + 2, *core1 = core0 + NCORE_##IN;           \
-        const int packed[2] = {IS_PACKED(IN, T, st[0], core0), IS_PACKED(OUT, T, st[1], core1)}; \
+        const int packed[2] = {PASS_AS_IS(IN, T, 0, core0), IS_PACKED(OUT, T, st[1], core1)};  \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1] ? n : BATCH_BUF;                           \
+        const npy_intp run = packed[0] && packed[1] && !c->degrees ? n : BATCH_BUF;            \
         qn_##IN##S b0[BATCH_BUF];                                                              \
         qn_##OUT##S b1[BATCH_BUF];                                                             \
         npy_intp j, k, m;                                                                      \
         for (j = 0; j < n; j += m) {                                                           \
             m = n - j < run ? n - j : run;                                                     \
             BATCH_IN(IN, S, T, 0, b0);                                                         \
+            DEGREES_IN(IN, S, T, 0, b0);                                                       \
             qn_##OUT##S *p1 = packed[1] ? (qn_##OUT##S *)(void *)BATCH_AT(1) : b1;            \
             FN(p0, p1, (size_t)m);                                                             \
+            DEGREES_OUT(OUT, S, T, 1, p1);                                                     \
             BATCH_OUT(OUT, T, 1, b1);                                                          \
         }                                                                                      \
     }                                                                                          \
@@ -247,10 +290,10 @@ typedef struct {
         const batch_ctx *c = ctx;                                                              \
         const npy_intp *st = c->steps, *core0 = st + 3, *core1 = core0 + NCORE_##IN0;          \
         const npy_intp *core2 = core1 + NCORE_##IN1;                                           \
-        const int packed[3] = {IS_PACKED(IN0, T, st[0], core0), IS_PACKED(IN1, T, st[1], core1), \
+        const int packed[3] = {PASS_AS_IS(IN0, T, 0, core0), PASS_AS_IS(IN1, T, 1, core1),     \
                                IS_PACKED(OUT, T, st[2], core2)};                               \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1] && packed[2] ? n : BATCH_BUF;              \
+        const npy_intp run = packed[0] && packed[1] && packed[2] && !c->degrees ? n : BATCH_BUF; \
         qn_##IN0##S b0[BATCH_BUF];                                                             \
         qn_##IN1##S b1[BATCH_BUF];                                                             \
         qn_##OUT##S b2[BATCH_BUF];                                                             \
@@ -259,8 +302,11 @@ typedef struct {
             m = n - j < run ? n - j : run;                                                     \
             BATCH_IN(IN0, S, T, 0, b0);                                                        \
             BATCH_IN(IN1, S, T, 1, b1);                                                        \
+            DEGREES_IN(IN0, S, T, 0, b0);                                                      \
+            DEGREES_IN(IN1, S, T, 1, b1);                                                      \
             qn_##OUT##S *p2 = packed[2] ? (qn_##OUT##S *)(void *)BATCH_AT(2) : b2;            \
             FN(p0, p1, p2, (size_t)m);                                                         \
+            DEGREES_OUT(OUT, S, T, 2, p2);                                                     \
             BATCH_OUT(OUT, T, 2, b2);                                                          \
         }                                                                                      \
     }                                                                                          \
@@ -473,50 +519,55 @@ typedef struct {
     char types[8];
     int nin, nout;
     const char *signature;
+    /* the operands that are angles (bit K: operand K, inputs first): the gufunc is made
+     * a second time as "<name>_degrees", which takes and gives them in degrees (batch
+     * loops only: DEGREES_IN, DEGREES_OUT) */
+    unsigned angles;
 } gufunc_spec;
 
 static gufunc_spec specs[] = {
-    {"axis_angle_to_quat", LOOPS(axis_angle_to_quat), TYPES3, 2, 1, "(3),()->(4)"},
-    {"quat_to_axis_angle", LOOPS(quat_to_axis_angle), TYPES3, 1, 2, "(4)->(3),()"},
-    {"quat_to_ypr", LOOPS(quat_to_ypr), TYPES2, 1, 1, "(4)->(3)"},
-    {"ypr_to_quat", LOOPS(ypr_to_quat), TYPES2, 1, 1, "(3)->(4)"},
-    {"quat_to_dcm", LOOPS(quat_to_dcm), TYPES2, 1, 1, "(4)->(3,3)"},
-    {"dcm_to_quat", LOOPS(dcm_to_quat), TYPES2, 1, 1, "(3,3)->(4)"},
-    {"dcm_to_quat_nearest", LOOPS(dcm_to_quat_nearest), TYPES2, 1, 1, "(3,3)->(4)"},
-    {"ypr_to_dcm", LOOPS(ypr_to_dcm), TYPES2, 1, 1, "(3)->(3,3)"},
-    {"dcm_to_ypr", LOOPS(dcm_to_ypr), TYPES2, 1, 1, "(3,3)->(3)"},
-    {"quat_rate", LOOPS(quat_rate), TYPES3, 2, 1, "(4),(3)->(4)"},
-    {"multiply", LOOPS(multiply), TYPES3, 2, 1, "(4),(4)->(4)"},
-    {"conjugate", LOOPS(conjugate), TYPES2, 1, 1, "(4)->(4)"},
-    {"normalize", LOOPS(normalize), TYPES2, 1, 1, "(4)->(4)"},
-    {"normalize_canonical", LOOPS(normalize_canonical), TYPES2, 1, 1, "(4)->(4)"},
-    {"to_body", LOOPS(to_body), TYPES3, 2, 1, "(4),(3)->(3)"},
-    {"to_ref", LOOPS(to_ref), TYPES3, 2, 1, "(4),(3)->(3)"},
-    {"rotvec_to_quat", LOOPS(rotvec_to_quat), TYPES2, 1, 1, "(3)->(4)"},
-    {"quat_to_rotvec", LOOPS(quat_to_rotvec), TYPES2, 1, 1, "(4)->(3)"},
-    {"angle_between", LOOPS(angle_between), TYPES3, 2, 1, "(4),(4)->()"},
-    {"slerp", LOOPS(slerp), TYPES4, 3, 1, "(4),(4),()->(4)"},
-    {"mean", LOOPS(mean), TYPES3, 2, 1, "(n,4),(n)->(4)"},
-    {"align", LOOPS(align), TYPES4, 3, 1, "(n,3),(n,3),(n)->(4)"},
-    {"body_rate", LOOPS(body_rate), TYPES3, 2, 1, "(4),(4)->(3)"},
-    {"propagate", LOOPS(propagate), TYPES4, 3, 1, "(4),(3),()->(4)"},
-    {"propagate_rk4", LOOPS(propagate_rk4), TYPES4, 3, 1, "(4),(3),()->(4)"},
-    {"integrate_rk4", LOOPS(integrate_rk4), TYPES_SERIES, 3, 1, "(4),(n,3),(n)->(n,4)"},
-    {"apply_delta_theta", LOOPS(apply_delta_theta), TYPES3, 2, 1, "(4),(n,3)->(n,4)"},
-    {"apply_delta_theta_plain", LOOPS(apply_delta_theta_plain), TYPES3, 2, 1, "(4),(n,3)->(n,4)"},
-    {"quat_to_mrp", LOOPS(quat_to_mrp), TYPES2, 1, 1, "(4)->(3)"},
-    {"mrp_to_quat", LOOPS(mrp_to_quat), TYPES2, 1, 1, "(3)->(4)"},
-    {"quat_to_gibbs", LOOPS(quat_to_gibbs), TYPES2, 1, 1, "(4)->(3)"},
-    {"gibbs_to_quat", LOOPS(gibbs_to_quat), TYPES2, 1, 1, "(3)->(4)"},
+    {"axis_angle_to_quat", LOOPS(axis_angle_to_quat), TYPES3, 2, 1, "(3),()->(4)", 0},
+    {"quat_to_axis_angle", LOOPS(quat_to_axis_angle), TYPES3, 1, 2, "(4)->(3),()", 0},
+    {"quat_to_ypr", LOOPS(quat_to_ypr), TYPES2, 1, 1, "(4)->(3)", 1u << 1},
+    {"ypr_to_quat", LOOPS(ypr_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
+    {"quat_to_dcm", LOOPS(quat_to_dcm), TYPES2, 1, 1, "(4)->(3,3)", 0},
+    {"dcm_to_quat", LOOPS(dcm_to_quat), TYPES2, 1, 1, "(3,3)->(4)", 0},
+    {"dcm_to_quat_nearest", LOOPS(dcm_to_quat_nearest), TYPES2, 1, 1, "(3,3)->(4)", 0},
+    {"ypr_to_dcm", LOOPS(ypr_to_dcm), TYPES2, 1, 1, "(3)->(3,3)", 0},
+    {"dcm_to_ypr", LOOPS(dcm_to_ypr), TYPES2, 1, 1, "(3,3)->(3)", 0},
+    {"quat_rate", LOOPS(quat_rate), TYPES3, 2, 1, "(4),(3)->(4)", 0},
+    {"multiply", LOOPS(multiply), TYPES3, 2, 1, "(4),(4)->(4)", 0},
+    {"conjugate", LOOPS(conjugate), TYPES2, 1, 1, "(4)->(4)", 0},
+    {"normalize", LOOPS(normalize), TYPES2, 1, 1, "(4)->(4)", 0},
+    {"normalize_canonical", LOOPS(normalize_canonical), TYPES2, 1, 1, "(4)->(4)", 0},
+    {"to_body", LOOPS(to_body), TYPES3, 2, 1, "(4),(3)->(3)", 0},
+    {"to_ref", LOOPS(to_ref), TYPES3, 2, 1, "(4),(3)->(3)", 0},
+    {"rotvec_to_quat", LOOPS(rotvec_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    {"quat_to_rotvec", LOOPS(quat_to_rotvec), TYPES2, 1, 1, "(4)->(3)", 0},
+    {"angle_between", LOOPS(angle_between), TYPES3, 2, 1, "(4),(4)->()", 0},
+    {"slerp", LOOPS(slerp), TYPES4, 3, 1, "(4),(4),()->(4)", 0},
+    {"mean", LOOPS(mean), TYPES3, 2, 1, "(n,4),(n)->(4)", 0},
+    {"align", LOOPS(align), TYPES4, 3, 1, "(n,3),(n,3),(n)->(4)", 0},
+    {"body_rate", LOOPS(body_rate), TYPES3, 2, 1, "(4),(4)->(3)", 0},
+    {"propagate", LOOPS(propagate), TYPES4, 3, 1, "(4),(3),()->(4)", 0},
+    {"propagate_rk4", LOOPS(propagate_rk4), TYPES4, 3, 1, "(4),(3),()->(4)", 0},
+    {"integrate_rk4", LOOPS(integrate_rk4), TYPES_SERIES, 3, 1, "(4),(n,3),(n)->(n,4)", 0},
+    {"apply_delta_theta", LOOPS(apply_delta_theta), TYPES3, 2, 1, "(4),(n,3)->(n,4)", 0},
+    {"apply_delta_theta_plain", LOOPS(apply_delta_theta_plain), TYPES3, 2, 1, "(4),(n,3)->(n,4)",
+     0},
+    {"quat_to_mrp", LOOPS(quat_to_mrp), TYPES2, 1, 1, "(4)->(3)", 0},
+    {"mrp_to_quat", LOOPS(mrp_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    {"quat_to_gibbs", LOOPS(quat_to_gibbs), TYPES2, 1, 1, "(4)->(3)", 0},
+    {"gibbs_to_quat", LOOPS(gibbs_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
 };
 
 /* Made once per Euler sequence; the module attribute of each name is a dict
  * from the sequence ("ZYX", "xyz", ...) to its gufunc. */
 static gufunc_spec seq_specs[] = {
-    {"quat_to_euler", LOOPS(quat_to_euler), TYPES2, 1, 1, "(4)->(3)"},
-    {"euler_to_quat", LOOPS(euler_to_quat), TYPES2, 1, 1, "(3)->(4)"},
+    {"quat_to_euler", LOOPS(quat_to_euler), TYPES2, 1, 1, "(4)->(3)", 0},
+    {"euler_to_quat", LOOPS(euler_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
     {"gimbal_locked", LOOPS(gimbal_locked),
-     {NPY_FLOAT, NPY_FLOAT, NPY_BOOL, NPY_DOUBLE, NPY_DOUBLE, NPY_BOOL}, 2, 1, "(4),()->()"},
+     {NPY_FLOAT, NPY_FLOAT, NPY_BOOL, NPY_DOUBLE, NPY_DOUBLE, NPY_BOOL}, 2, 1, "(4),()->()", 0},
 };
 
 /* the 24 sequences, filled in by add_seq_gufuncs: numpy keeps the pointers to
@@ -526,6 +577,9 @@ static void *seq_data[24][2];
 static char seq_names[24][sizeof seq_specs / sizeof seq_specs[0]][32];
 
 static void *no_data[2] = {NULL, NULL};
+/* the data of the "_degrees" twins, by spec */
+static loop_data spec_degrees[sizeof specs / sizeof specs[0]];
+static void *spec_degrees_data[sizeof specs / sizeof specs[0]][2];
 
 static PyObject *make_gufunc(gufunc_spec *s, void **data, const char *name)
 {
@@ -604,6 +658,17 @@ int qn_py_add_gufuncs(PyObject *m)
         if (f == NULL || PyModule_AddObject(m, s->name, f) < 0) {
             Py_XDECREF(f);
             return -1;
+        }
+        if (s->angles) {
+            static char names[sizeof specs / sizeof specs[0]][48]; /* numpy keeps the name */
+            PyOS_snprintf(names[k], sizeof names[k], "%s_degrees", s->name);
+            spec_degrees[k].degrees = s->angles;
+            spec_degrees_data[k][0] = spec_degrees_data[k][1] = &spec_degrees[k];
+            f = make_gufunc(s, spec_degrees_data[k], names[k]);
+            if (f == NULL || PyModule_AddObject(m, names[k], f) < 0) {
+                Py_XDECREF(f);
+                return -1;
+            }
         }
     }
     if (add_seq_gufuncs(m) < 0)
