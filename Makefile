@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 # the build requirements of pyproject.toml, for the editable install
 BUILD_DEPS := "meson-python>=0.15" "meson>=1.1" ninja "numpy>=2.0"
 # what make bench compares against besides scipy (the [bench] extra of pyproject.toml)
-BENCH_DEPS := "numpy-quaternion>=2022"
+BENCH_DEPS := "numpy-quaternion>=2022" "quaternionic>=1.0" "rowan>=1.3"
 
 CSTRICT := -std=c99 -Wall -Wextra -Werror -pedantic
 CSAN := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all

@@ -1,24 +1,19 @@
-"""Benchmark of operations and integration against scipy and numpy-quaternion (``make bench``).
+"""Benchmark of the series functions, resample and integrate, against scipy (``make bench``);
+the elementwise ones are in bench_core.py.
 
 As in bench_core.py: best of several repeats in this run, reported as ratios to
-the alternatives measured in the same run. numpy-quaternion is scalar-first, so
-its inputs are reordered before the clock starts.
+the alternatives measured in the same run.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import quaternion as npq
 from bench_core import best_time
 from scipy.spatial.transform import Rotation, Slerp
 
 import quatnav as qn
 
 N = 10**6
-
-
-def scalar_first(q: np.ndarray) -> np.ndarray:
-    return npq.as_quat_array(np.ascontiguousarray(q[..., [3, 0, 1, 2]]))
 
 
 def row(name: str, t_ours: float, others: dict[str, float]) -> None:
@@ -28,37 +23,9 @@ def row(name: str, t_ours: float, others: dict[str, float]) -> None:
 
 def main() -> None:
     rng = np.random.default_rng(0)
-    p, q = qn.random(N, rng), qn.random(N, rng)
-    v = rng.standard_normal((N, 3))
-    rp, rq = Rotation.from_quat(p), Rotation.from_quat(q)
-    np_p, np_q = scalar_first(p), scalar_first(q)
-    np_v = npq.from_vector_part(v)
-    t = rng.random(N)
-
-    print(f"N = {N:,}, float64; best of 7; (ratio) = alternative time / quatnav time")
-    row(
-        "multiply",
-        best_time(lambda: qn.multiply(p, q)),
-        {
-            "scipy r_q * r_p": best_time(lambda: rq * rp),
-            "numpy-quaternion": best_time(lambda: np_q * np_p),
-        },
-    )
-    # to_body is the transposed rotation: scipy's apply(inverse=True), the conjugate
-    # sandwich in numpy-quaternion (its rotate_vectors forms every pair, not each row)
-    row(
-        "to_body",
-        best_time(lambda: qn.to_body(q, v)),
-        {
-            "scipy apply(inverse)": best_time(lambda: rq.apply(v, inverse=True)),
-            "numpy-quaternion": best_time(lambda: npq.as_vector_part(np_q * np_v * np_q.conj())),
-        },
-    )
-    row(
-        "slerp (pairs)",
-        best_time(lambda: qn.slerp(p, q, t)),
-        {"numpy-quaternion": best_time(lambda: np.slerp_vectorized(np_p, np_q, t))},
-    )
+    p = qn.random(N, rng)
+    rp = Rotation.from_quat(p)
+    print(f"N = {N:,}, float64; (ratio) = alternative time / quatnav time")
     times = np.arange(N, dtype=np.float64)
     t_new = np.sort(rng.random(N)) * (N - 1)
     row(
