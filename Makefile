@@ -23,7 +23,7 @@ export QUATNAV_VECTORNAV_DATA
 # meson-python's editable install calls meson and ninja from the environment
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all venv demo test test-c test-neon test-py fuzz fuzz-long fuzz-merge lint bench reference clean
+.PHONY: all venv demo test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
 
 all: venv
 
@@ -152,6 +152,29 @@ fuzz:
 
 fuzz-long:
 	$(MAKE) fuzz FUZZ_SECONDS=3600
+
+# make fuzz-coverage: the lines and branches of c/src/vn/ that each target's corpus (committed
+# and grown) reaches, by clang's source-based coverage (llvm-profdata, llvm-cov: with clang)
+FUZZ_COVERAGE := $(filter-out fuzz_vn_portable,$(FUZZ_TARGETS))
+$(BUILD)/cov_%: c/fuzz/fuzz_%.c c/fuzz/fuzz_vn_checks.h $(VN_DEPS)
+	@mkdir -p $(BUILD)
+	$(CLANG) -g -O1 -fsanitize=fuzzer -fprofile-instr-generate -fcoverage-mapping -Ic/include \
+	    $< $(VN_SRC) -o $@
+
+fuzz-coverage: $(patsubst fuzz_%,$(BUILD)/cov_%,$(FUZZ_COVERAGE))
+	@for t in $(FUZZ_COVERAGE); do \
+	    mkdir -p $(BUILD)/fuzz-corpus/$$t && \
+	    LLVM_PROFILE_FILE=$(BUILD)/$$t.profraw $(BUILD)/cov_$${t#fuzz_} -runs=0 $(FUZZ_RUN) \
+	        c/fuzz/corpus/$$t $(BUILD)/fuzz-corpus/$$t > $(BUILD)/fuzz.log 2>&1 || exit 1; \
+	    llvm-profdata merge -sparse $(BUILD)/$$t.profraw -o $(BUILD)/$$t.profdata && \
+	    echo "$$t: $$(llvm-cov report $(BUILD)/cov_$${t#fuzz_} -instr-profile=$(BUILD)/$$t.profdata \
+	        $(VN_SRC) | tail -1 | awk '{print "regions " $$4 ", lines " $$10 ", branches " $$13}')"; \
+	done; \
+	llvm-profdata merge -sparse $(patsubst %,$(BUILD)/%.profdata,$(FUZZ_COVERAGE)) -o $(BUILD)/fuzz.profdata && \
+	echo "all targets: $$(llvm-cov report $(patsubst fuzz_%,$(BUILD)/cov_%,$(firstword $(FUZZ_COVERAGE))) \
+	    $(patsubst fuzz_%,-object $(BUILD)/cov_%,$(wordlist 2,9,$(FUZZ_COVERAGE))) \
+	    -instr-profile=$(BUILD)/fuzz.profdata $(VN_SRC) | tail -1 | \
+	    awk '{print "regions " $$4 ", lines " $$10 ", branches " $$13}')"
 
 fuzz-merge: $(addprefix $(BUILD)/,$(FUZZ_TARGETS))
 	for t in $(filter-out fuzz_vn_portable,$(FUZZ_TARGETS)); do \
