@@ -501,6 +501,29 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
         x = rng.uniform(-4, 4, (n, 3))
         x[6::71, 0] = 1e7  # beyond the vector argument reduction
         x[7::67, 2] = np.inf
+    elif kind == "rotation":  # quaternions at and next to 180 degrees, w < 0, tiny angles
+        x = inputs("quat", n, dtype, rng).astype(np.float64)
+        x[9::59, 3] = 0  # exactly 180 degrees
+        x[10::53, 3] = -0.0
+        x[11::47, 3] *= -1
+        x[12::43, :3] *= 1e-20  # a tiny angle, whose vector part is rescaled
+        x[13::41, 3] *= 1e-300 if dtype is np.float64 else 1e-35
+        x[14::37] = [0, 0, 0, -1]
+    elif kind == "rotvec":  # rotation vectors, MRPs (a shadow beyond 1), Gibbs vectors, rates
+        x = rng.standard_normal((n, 3)) * 2
+        x[8::61] = 0
+        x[9::59, 1] = np.inf  # a Gibbs vector at 180 degrees
+        x[10::53, 2] = -np.inf
+        x[11::47] *= 1e30 if dtype is np.float32 else 1e200  # squares overflow
+        x[12::43] *= 1e-30 if dtype is np.float32 else 1e-200
+        x[13::41] *= 1e7  # beyond the vector argument reduction
+        x[14::37, 0] = np.nan
+    elif kind == "angle":  # angles and time steps
+        x = rng.uniform(-4, 4, n)
+        x[6::71] = 1e7
+        x[7::67] = np.inf
+        x[8::61] = 0
+        x[9::59] = np.nan
     else:
         x = rng.standard_normal((n, 3))
         x[8::61] = 0
@@ -517,12 +540,32 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
     "to_ref": (qn.to_ref, ("quat", "vec")),
     "normalize": (qn.normalize, ("quat",)),
     "conjugate": (qn.conjugate, ("quat",)),
+    "axis_angle_to_quat": (qn.axis_angle_to_quat, ("rotvec", "angle")),
+    "quat_to_axis_angle": (qn.quat_to_axis_angle, ("rotation",)),
+    "rotvec_to_quat": (qn.rotvec_to_quat, ("rotvec",)),
+    "quat_to_rotvec": (qn.quat_to_rotvec, ("rotation",)),
+    "quat_to_mrp": (qn.quat_to_mrp, ("rotation",)),
+    "mrp_to_quat": (qn.mrp_to_quat, ("rotvec",)),
+    "quat_to_gibbs": (qn.quat_to_gibbs, ("rotation",)),
+    "gibbs_to_quat": (qn.gibbs_to_quat, ("rotvec",)),
+    "propagate": (qn.propagate, ("rotation", "rotvec", "angle")),
 }
 
 
-def assert_bitwise(got: np.ndarray, expected: np.ndarray) -> None:
-    assert got.dtype == expected.dtype and got.shape == expected.shape
-    assert got.tobytes() == expected.tobytes()
+def assert_bitwise(got: Any, expected: Any) -> None:
+    """The same bytes, output by output (quat_to_axis_angle has two)."""
+    for g, e in zip(as_tuple(got), as_tuple(expected), strict=True):
+        assert g.dtype == e.dtype and g.shape == e.shape
+        assert g.tobytes() == e.tobytes()
+
+
+def each_output(result: Any, f: Callable[[np.ndarray], np.ndarray]) -> Any:
+    out = tuple(f(r) for r in as_tuple(result))
+    return out if isinstance(result, tuple) else out[0]
+
+
+def take(result: Any, index: Any) -> Any:
+    return each_output(result, lambda r: r[index])
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -552,13 +595,15 @@ def test_layouts_give_the_same_bits(
     strided = [np.repeat(a, 2, axis=0)[::2] for a in args]
     assert not strided[0].flags.c_contiguous
     assert_bitwise(func(*strided), packed)
-    assert_bitwise(func(*(a[::-1] for a in args))[::-1], packed)
-    out = np.empty((packed.shape[0], *packed.shape[1:-1], 2 * packed.shape[-1]), dtype)[..., ::2]
+    assert_bitwise(take(func(*(a[::-1] for a in args)), slice(None, None, -1)), packed)
+    # every other element of a wider array (of the rows, for an output without core axes)
+    out = each_output(packed, lambda p: np.empty((*p.shape[:-1], 2 * p.shape[-1]), dtype)[..., ::2])
     func(*args, out=out)
-    assert_bitwise(np.ascontiguousarray(out), packed)
+    assert_bitwise(each_output(out, np.ascontiguousarray), packed)
     first = [a[:1] for a in args]
     broadcast = func(*(np.broadcast_to(f, a.shape) for f, a in zip(first, args, strict=True)))
-    assert_bitwise(broadcast, np.broadcast_to(func(*first), packed.shape).copy())
+    expected = each_output(func(*first), lambda r: np.broadcast_to(r, (len(args[0]), *r.shape[1:])))
+    assert_bitwise(broadcast, each_output(expected, np.copy))
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -571,7 +616,7 @@ def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) ->
     for start in range(0, 9):
         for n in (1, 2, 3, 5, 7, 8, 9, 17):
             part = func(*(a[start : start + n] for a in args))
-            assert_bitwise(part, whole[start : start + n])
+            assert_bitwise(part, take(whole, slice(start, start + n)))
 
 
 # --- the batch functions give the bits of the single-value functions ----------------------

@@ -307,6 +307,27 @@ void qn_to_body_n(const qn_quat *q, const qn_vec3 *v_ref, qn_vec3 *v_body, size_
 void qn_to_body_nf(const qn_quatf *q, const qn_vec3f *v_ref, qn_vec3f *v_body, size_t n);
 void qn_to_ref_n(const qn_quat *q, const qn_vec3 *v_body, qn_vec3 *v_ref, size_t n);
 void qn_to_ref_nf(const qn_quatf *q, const qn_vec3f *v_body, qn_vec3f *v_ref, size_t n);
+void qn_axis_angle_to_quat_n(const qn_vec3 *axis, const double *angle, qn_quat *q, size_t n);
+void qn_axis_angle_to_quat_nf(const qn_vec3f *axis, const float *angle, qn_quatf *q, size_t n);
+/* the axes and the angles of qn_quat_to_axis_angle, each to an array of its own */
+void qn_quat_to_axis_angle_n(const qn_quat *q, qn_vec3 *axis, double *angle, size_t n);
+void qn_quat_to_axis_angle_nf(const qn_quatf *q, qn_vec3f *axis, float *angle, size_t n);
+void qn_rotvec_to_quat_n(const qn_vec3 *r, qn_quat *q, size_t n);
+void qn_rotvec_to_quat_nf(const qn_vec3f *r, qn_quatf *q, size_t n);
+void qn_quat_to_rotvec_n(const qn_quat *q, qn_vec3 *r, size_t n);
+void qn_quat_to_rotvec_nf(const qn_quatf *q, qn_vec3f *r, size_t n);
+void qn_quat_to_mrp_n(const qn_quat *q, qn_vec3 *p, size_t n);
+void qn_quat_to_mrp_nf(const qn_quatf *q, qn_vec3f *p, size_t n);
+void qn_mrp_to_quat_n(const qn_vec3 *p, qn_quat *q, size_t n);
+void qn_mrp_to_quat_nf(const qn_vec3f *p, qn_quatf *q, size_t n);
+void qn_quat_to_gibbs_n(const qn_quat *q, qn_vec3 *g, size_t n);
+void qn_quat_to_gibbs_nf(const qn_quatf *q, qn_vec3f *g, size_t n);
+void qn_gibbs_to_quat_n(const qn_vec3 *g, qn_quat *q, size_t n);
+void qn_gibbs_to_quat_nf(const qn_vec3f *g, qn_quatf *q, size_t n);
+void qn_propagate_n(const qn_quat *q, const qn_vec3 *omega_body, const double *dt, qn_quat *out,
+                    size_t n);
+void qn_propagate_nf(const qn_quatf *q, const qn_vec3f *omega_body, const float *dt,
+                     qn_quatf *out, size_t n);
 
 /* Which code the batch functions run in this process: "avx512", "avx2+fma", "neon" or
  * "scalar". */

@@ -56,6 +56,26 @@
         for (i = 0; i < n; i++)                                                                \
             out[i] = QN_S(qn_##NAME)(a[i], b[i]);                                              \
     }
+/* one input, two outputs: the members A and B of the single-value result (type RES_T) */
+#define QN_BATCH1_2(NAME, IN_T, RES_T, OUT0_T, A, OUT1_T, B)                                   \
+    void QN_S(qn_##NAME##_n)(const IN_T *in, OUT0_T *out0, OUT1_T *out1, size_t n)             \
+    {                                                                                          \
+        size_t i;                                                                              \
+        QN_BATCH_RUN(NAME##_n, (QN_IN(in), QN_OUT(out0), QN_OUT(out1), n))                     \
+        for (i = 0; i < n; i++) {                                                              \
+            RES_T r_ = QN_S(qn_##NAME)(in[i]);                                                 \
+            out0[i] = r_.A;                                                                    \
+            out1[i] = r_.B;                                                                    \
+        }                                                                                      \
+    }
+#define QN_BATCH3(NAME, A_T, B_T, C_T, OUT_T)                                                 \
+    void QN_S(qn_##NAME##_n)(const A_T *a, const B_T *b, const C_T *c, OUT_T *out, size_t n)   \
+    {                                                                                          \
+        size_t i;                                                                              \
+        QN_BATCH_RUN(NAME##_n, (QN_IN(a), QN_IN(b), QN_IN(c), QN_OUT(out), n))                 \
+        for (i = 0; i < n; i++)                                                                \
+            out[i] = QN_S(qn_##NAME)(a[i], b[i], c[i]);                                        \
+    }
 
 QN_BATCH1(quat_to_ypr, QN_QUAT, QN_YPR)
 QN_BATCH1(ypr_to_quat, QN_YPR, QN_QUAT)
@@ -66,9 +86,20 @@ QN_BATCH1(conjugate, QN_QUAT, QN_QUAT)
 QN_BATCH2(multiply, QN_QUAT, QN_QUAT, QN_QUAT)
 QN_BATCH2(to_body, QN_QUAT, QN_VEC3, QN_VEC3)
 QN_BATCH2(to_ref, QN_QUAT, QN_VEC3, QN_VEC3)
+QN_BATCH2(axis_angle_to_quat, QN_VEC3, QN_REAL, QN_QUAT)
+QN_BATCH1_2(quat_to_axis_angle, QN_QUAT, QN_AXIS_ANGLE, QN_VEC3, axis, QN_REAL, angle)
+QN_BATCH1(rotvec_to_quat, QN_VEC3, QN_QUAT)
+QN_BATCH1(quat_to_rotvec, QN_QUAT, QN_VEC3)
+QN_BATCH1(quat_to_mrp, QN_QUAT, QN_VEC3)
+QN_BATCH1(mrp_to_quat, QN_VEC3, QN_QUAT)
+QN_BATCH1(quat_to_gibbs, QN_QUAT, QN_VEC3)
+QN_BATCH1(gibbs_to_quat, QN_VEC3, QN_QUAT)
+QN_BATCH3(propagate, QN_QUAT, QN_VEC3, QN_REAL, QN_QUAT)
 
 #undef QN_BATCH_RUN
 #undef QN_IN
 #undef QN_OUT
 #undef QN_BATCH1
 #undef QN_BATCH2
+#undef QN_BATCH1_2
+#undef QN_BATCH3

@@ -5,7 +5,7 @@
  * each backend (scalar.h, avx2.h, avx512.h, neon.h). Not a public header.
  */
 
-/* elementary.h and kernels.h */
+/* elementary.h, kernels.h and kernels_vectors.h */
 #undef QN_VC
 #undef QN_V_PIO2_1
 #undef QN_V_PIO2_2
@@ -34,6 +34,9 @@
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
+#undef QN_V_DRIVER21
+#undef QN_V_DRIVER12
+#undef QN_V_DRIVER31
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V

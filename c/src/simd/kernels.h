@@ -232,17 +232,23 @@ QN_VFN void QN_V(conjugate_block)(const QN_REAL *in, QN_REAL *out)
     QN_V(store4)(out, V_NEG_IF(all, x), V_NEG_IF(all, y), V_NEG_IF(all, z), w);
 }
 
+/* qn_multiply(p, q) on registers */
+QN_VFN void QN_V(multiply4)(VR px, VR py, VR pz, VR pw, VR qx, VR qy, VR qz, VR qw, VR r[4])
+{
+    r[0] = V_ADD(V_ADD(V_MUL(qw, px), V_MUL(pw, qx)), V_SUB(V_MUL(qy, pz), V_MUL(qz, py)));
+    r[1] = V_ADD(V_ADD(V_MUL(qw, py), V_MUL(pw, qy)), V_SUB(V_MUL(qz, px), V_MUL(qx, pz)));
+    r[2] = V_ADD(V_ADD(V_MUL(qw, pz), V_MUL(pw, qz)), V_SUB(V_MUL(qx, py), V_MUL(qy, px)));
+    r[3] = V_SUB(V_MUL(qw, pw), V_ADD(V_ADD(V_MUL(qx, px), V_MUL(qy, py)), V_MUL(qz, pz)));
+}
+
 /* mirrors qn_multiply */
 QN_VFN void QN_V(multiply_block)(const QN_REAL *pin, const QN_REAL *qin, QN_REAL *out)
 {
-    VR px, py, pz, pw, qx, qy, qz, qw;
+    VR px, py, pz, pw, qx, qy, qz, qw, r[4];
     QN_V(load4)(pin, &px, &py, &pz, &pw);
     QN_V(load4)(qin, &qx, &qy, &qz, &qw);
-    QN_V(store4)(out,
-                 V_ADD(V_ADD(V_MUL(qw, px), V_MUL(pw, qx)), V_SUB(V_MUL(qy, pz), V_MUL(qz, py))),
-                 V_ADD(V_ADD(V_MUL(qw, py), V_MUL(pw, qy)), V_SUB(V_MUL(qz, px), V_MUL(qx, pz))),
-                 V_ADD(V_ADD(V_MUL(qw, pz), V_MUL(pw, qz)), V_SUB(V_MUL(qx, py), V_MUL(qy, px))),
-                 V_SUB(V_MUL(qw, pw), V_ADD(V_ADD(V_MUL(qx, px), V_MUL(qy, py)), V_MUL(qz, pz))));
+    QN_V(multiply4)(px, py, pz, pw, qx, qy, qz, qw, r);
+    QN_V(store4)(out, r[0], r[1], r[2], r[3]);
 }
 
 /* mirrors rotate (c/src/attitude/operations.h): to_body (transpose = 1) and to_ref */
@@ -348,3 +354,5 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
 QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
 QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
 QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
+
+#include "kernels_vectors.h" /* after the drivers, which its kernels use */

@@ -380,6 +380,8 @@ int main(int argc, char **argv)
     test_coning();
     test_scalar_batch(argc > 1 ? argv[1] : NULL);
     test_scalar_batchf(argc > 1 ? argv[1] : NULL);
+    test_scalar_batch_vectors(argc > 1 ? argv[1] : NULL);
+    test_scalar_batch_vectorsf(argc > 1 ? argv[1] : NULL);
     if (argc > 1)
         for (k = 0; k < sizeof refs / sizeof refs[0]; k++)
             test_reference_file(argv[1], &refs[k]);

@@ -218,6 +218,215 @@ static void QN_S(test_scalar_batch)(const char *dir)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
 }
 
+/* ---- the three-component attitudes and propagate ---------------------------- */
+
+/* axis and angle, rotation vectors, MRPs and Gibbs vectors both ways, and propagate: their
+ * inputs (q: quaternions, v: axes, rotation vectors, MRPs, Gibbs vectors and rates, s:
+ * angles and time steps), names and differences of their own */
+typedef struct {
+    SB_QUAT q[SB_CHUNK];
+    SB_VEC3 v[SB_CHUNK];
+    QN_REAL s[SB_CHUNK];
+} QN_S(sbv_inputs);
+
+static const char *const QN_S(sbv_names)[] = {
+    "axis_angle_to_quat_n", "quat_to_axis_angle_n", "rotvec_to_quat_n",
+    "quat_to_rotvec_n",     "quat_to_mrp_n",        "mrp_to_quat_n",
+    "quat_to_gibbs_n",      "gibbs_to_quat_n",      "propagate_n"};
+#define SBV_FUNCTIONS ((int)(sizeof QN_S(sbv_names) / sizeof QN_S(sbv_names)[0]))
+static long QN_S(sbv_mismatch)[SBV_FUNCTIONS];
+
+#define SBV_COMPARE(K, T, batch, single, n)                                                   \
+    do {                                                                                       \
+        static T got_[SB_CHUNK];                                                               \
+        size_t i_;                                                                             \
+        batch;                                                                                 \
+        for (i_ = 0; i_ < (n); i_++) {                                                         \
+            T one_ = single;                                                                   \
+            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && QN_S(sbv_mismatch)[K]++ < 3)    \
+                fprintf(stderr, "  %s (%s) element %lu: batch and single value differ\n",      \
+                        QN_S(sbv_names)[K], sizeof(QN_REAL) == 8 ? "double" : "float",         \
+                        (unsigned long)i_);                                                    \
+        }                                                                                      \
+    } while (0)
+
+/* quat_to_axis_angle_n's two arrays as the single-value function's structures */
+static void QN_S(sbv_axis_angle_n)(const SB_QUAT *q, QN_AXIS_ANGLE_T *out, size_t n)
+{
+    static SB_VEC3 axis[SB_CHUNK];
+    static QN_REAL angle[SB_CHUNK];
+    size_t i;
+    QN_S(qn_quat_to_axis_angle_n)(q, axis, angle, n);
+    for (i = 0; i < n; i++)
+        out[i].axis = axis[i], out[i].angle = angle[i];
+}
+
+static void QN_S(sbv_run)(const QN_S(sbv_inputs) * in, size_t n)
+{
+    SBV_COMPARE(0, SB_QUAT, QN_S(qn_axis_angle_to_quat_n)(in->v, in->s, got_, n),
+                QN_S(qn_axis_angle_to_quat)(in->v[i_], in->s[i_]), n);
+    SBV_COMPARE(1, QN_AXIS_ANGLE_T, QN_S(sbv_axis_angle_n)(in->q, got_, n),
+                QN_S(qn_quat_to_axis_angle)(in->q[i_]), n);
+    SBV_COMPARE(2, SB_QUAT, QN_S(qn_rotvec_to_quat_n)(in->v, got_, n),
+                QN_S(qn_rotvec_to_quat)(in->v[i_]), n);
+    SBV_COMPARE(3, SB_VEC3, QN_S(qn_quat_to_rotvec_n)(in->q, got_, n),
+                QN_S(qn_quat_to_rotvec)(in->q[i_]), n);
+    SBV_COMPARE(4, SB_VEC3, QN_S(qn_quat_to_mrp_n)(in->q, got_, n), QN_S(qn_quat_to_mrp)(in->q[i_]),
+                n);
+    SBV_COMPARE(5, SB_QUAT, QN_S(qn_mrp_to_quat_n)(in->v, got_, n), QN_S(qn_mrp_to_quat)(in->v[i_]),
+                n);
+    SBV_COMPARE(6, SB_VEC3, QN_S(qn_quat_to_gibbs_n)(in->q, got_, n),
+                QN_S(qn_quat_to_gibbs)(in->q[i_]), n);
+    SBV_COMPARE(7, SB_QUAT, QN_S(qn_gibbs_to_quat_n)(in->v, got_, n),
+                QN_S(qn_gibbs_to_quat)(in->v[i_]), n);
+    SBV_COMPARE(8, SB_QUAT, QN_S(qn_propagate_n)(in->q, in->v, in->s, got_, n),
+                QN_S(qn_propagate)(in->q[i_], in->v[i_], in->s[i_]), n);
+}
+
+/* a quaternion of sb_quat's kinds or of the cases of these functions: exactly 180 degrees
+ * (w = +-0), next to it, w < 0, tiny angles down to the subnormals, an exact identity */
+static SB_QUAT QN_S(sbv_quat)(void)
+{
+    SB_QUAT q = QN_S(sb_quat)();
+    QN_REAL tiny = (QN_REAL)ldexp(1.0, -(int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 1070 : 148));
+    switch (QN_S(sb_pick)(8)) {
+    case 0:
+        q.w = QN_S(sb_pick)(2) ? 0 : -(QN_REAL)0;
+        break;
+    case 1:
+        q.w *= tiny;
+        break;
+    case 2:
+        q.w = -QN_M(fabs)(q.w);
+        break;
+    case 3:
+        q.x *= tiny, q.y *= tiny, q.z *= QN_S(sb_pick)(2) ? tiny : 0;
+        break;
+    case 4:
+        q.x = q.y = q.z = 0, q.w = QN_S(sb_pick)(2) ? 1 : -1;
+        break;
+    default:
+        break;
+    }
+    return q;
+}
+
+/* a 3-vector: within a few turns (an MRP beyond 1, a shadow, now and then), zero, tiny or
+ * huge, components of very different sizes, beyond the vector sincos range, infinite in
+ * one component (a Gibbs vector at 180 degrees), NaN */
+static SB_VEC3 QN_S(sbv_vec3)(void)
+{
+    QN_REAL c[3];
+    int i;
+    unsigned kind = QN_S(sb_pick)(10), which = QN_S(sb_pick)(3);
+    for (i = 0; i < 3; i++)
+        c[i] = (QN_REAL)(4 * QN_S(sb_uniform)());
+    switch (kind) {
+    case 0:
+        c[0] = c[1] = c[2] = 0;
+        break;
+    case 1: {
+        QN_REAL s = QN_S(sb_scale)();
+        for (i = 0; i < 3; i++)
+            c[i] *= s;
+        break;
+    }
+    case 2:
+        c[which] *= QN_S(sb_scale)();
+        break;
+    case 3:
+        for (i = 0; i < 3; i++)
+            c[i] *= (QN_REAL)ldexp(1.0, (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 40 : 24));
+        break;
+    case 4:
+        c[which] = QN_S(sb_pick)(2) ? (QN_REAL)INFINITY : -(QN_REAL)INFINITY;
+        if (QN_S(sb_pick)(2))
+            c[(which + 1) % 3] = 0;
+        break;
+    case 5:
+        c[which] = QN_S(sb_pick)(4) ? (QN_REAL)NAN : (QN_REAL)INFINITY;
+        c[(which + 1) % 3] = (QN_REAL)NAN;
+        break;
+    case 6:
+        c[which] = (QN_REAL)NAN;
+        break;
+    default:
+        break;
+    }
+    {
+        SB_VEC3 v;
+        v.x = c[0], v.y = c[1], v.z = c[2];
+        return v;
+    }
+}
+
+static void QN_S(sbv_random)(QN_S(sbv_inputs) * in)
+{
+    size_t i;
+    for (i = 0; i < SB_CHUNK; i++) {
+        in->q[i] = QN_S(sbv_quat)();
+        in->v[i] = QN_S(sbv_vec3)();
+        switch (QN_S(sb_pick)(8)) {
+        case 0: /* a time step or an angle of zero, or infinite */
+            in->s[i] = QN_S(sb_pick)(4) ? 0 : (QN_REAL)INFINITY;
+            break;
+        case 1: /* a time step */
+            in->s[i] = (QN_REAL)(0.01 * (QN_S(sb_uniform)() + 1));
+            break;
+        default:
+            in->s[i] = QN_S(sb_angle)();
+            break;
+        }
+    }
+}
+
+/* the reference tables' inputs: the quaternions of each quat_to_* table beside the
+ * vectors of the way back (axis_angle_to_quat: axes and angles), cycled to the longer */
+static void QN_S(sbv_reference)(const char *dir, const char *quats, const char *vecs, int nv,
+                                QN_S(sbv_inputs) * in)
+{
+    static QN_REAL r[SB_CHUNK * 4];
+    size_t nq = QN_S(sb_read)(dir, quats, 4, (QN_REAL *)(void *)in->q);
+    size_t n3 = QN_S(sb_read)(dir, vecs, nv, r), n = nq > n3 ? nq : n3, i;
+    CHECK(nq > 0 && n3 > 0, "reference inputs for the scalar == batch test");
+    if (nq == 0 || n3 == 0)
+        return;
+    for (i = 0; i < n; i++) {
+        const QN_REAL *row = r + i % n3 * (size_t)nv;
+        in->q[i] = in->q[i % nq];
+        in->v[i].x = row[0], in->v[i].y = row[1], in->v[i].z = row[2];
+        in->s[i] = nv > 3 ? row[3] : (QN_REAL)0.01;
+    }
+    QN_S(sbv_run)(in, n);
+}
+
+static void QN_S(test_scalar_batch_vectors)(const char *dir)
+{
+    static QN_S(sbv_inputs) in;
+    long done;
+    int k, same = 1;
+    if (dir != NULL) {
+        QN_S(sbv_reference)(dir, "quat_to_axis_angle", "axis_angle_to_quat", 4, &in);
+        QN_S(sbv_reference)(dir, "quat_to_mrp", "mrp_to_quat", 3, &in);
+        QN_S(sbv_reference)(dir, "quat_to_gibbs", "gibbs_to_quat", 3, &in);
+    }
+    for (done = 0; done < SB_RANDOM; done += SB_CHUNK) {
+        QN_S(sbv_random)(&in);
+        QN_S(sbv_run)(&in, SB_CHUNK - (size_t)(done / SB_CHUNK % 7)); /* tails of each length */
+    }
+    for (k = 0; k < SBV_FUNCTIONS; k++)
+        same &= QN_S(sbv_mismatch)[k] == 0;
+    printf("scalar == batch, vectors and propagate (%s, %s): %s over the reference inputs and "
+           "%d random ones\n",
+           qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
+           same ? "the same bits" : "DIFFERENT", SB_RANDOM);
+    for (k = 0; k < SBV_FUNCTIONS; k++)
+        CHECK(QN_S(sbv_mismatch)[k] == 0, QN_S(sbv_names)[k]);
+}
+
+#undef SBV_FUNCTIONS
+#undef SBV_COMPARE
+
 #undef SB_QUAT
 #undef SB_VEC3
 #undef SB_YPR

@@ -123,26 +123,6 @@ typedef int qn_boolf;
         END_LOOP;                                                                              \
     }
 
-/* one input -> two outputs, taken from the members A and B of the result */
-#define LOOP_1_2(NAME, FN, RES, IN, OUT0, A, OUT1, B)                                          \
-    LOOP_1_2_T(NAME##_d, FN, , double, RES, IN, OUT0, A, OUT1, B)                              \
-    LOOP_1_2_T(NAME##_f, FN##f, f, float, RES, IN, OUT0, A, OUT1, B)
-#define LOOP_1_2_T(NAME, FN, S, T, RES, IN, OUT0, A, OUT1, B)                                  \
-    static void NAME(char **args, npy_intp const *dims, npy_intp const *steps, void *data)     \
-    {                                                                                          \
-        const npy_intp *core0 = steps + 3, *core1 = core0 + NCORE_##IN;                        \
-        const npy_intp *core2 = core1 + NCORE_##OUT0;                                          \
-        npy_intp i;                                                                            \
-        BEGIN_LOOP;                                                                            \
-        (void)data;                                                                            \
-        for (i = 0; i < dims[0]; i++) {                                                        \
-            qn_##RES##S r = FN(LOAD_##IN(S, T, args[0] + i * steps[0], core0));                \
-            STORE_##OUT0(T, args[1] + i * steps[1], core1, r.A);                               \
-            STORE_##OUT1(T, args[2] + i * steps[2], core2, r.B);                               \
-        }                                                                                      \
-        END_LOOP;                                                                              \
-    }
-
 /* three inputs -> one output */
 #define LOOP_3_1(NAME, FN, IN0, IN1, IN2, OUT)                                                 \
     LOOP_3_1_T(NAME##_d, FN, , double, IN0, IN1, IN2, OUT)                                     \
@@ -175,10 +155,12 @@ typedef int qn_boolf;
 #define NREAL_vec3 3
 #define NREAL_ypr 3
 #define NREAL_dcm 9
+#define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
 #define PACKED_vec3 PACKED_quat
 #define PACKED_ypr PACKED_quat
 #define PACKED_dcm(T, st) ((st)[0] == (npy_intp)(3 * sizeof(T)) && (st)[1] == (npy_intp)sizeof(T))
+#define PACKED_real(T, st) 1 /* no core dimensions: the outer step alone decides */
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
 #define BATCH_BUF 256
 
@@ -262,6 +244,67 @@ typedef struct {
             qn_##OUT##S *p2 = packed[2] ? (qn_##OUT##S *)(void *)BATCH_AT(2) : b2;            \
             FN(p0, p1, p2, (size_t)m);                                                         \
             BATCH_OUT(OUT, T, 2, b2);                                                          \
+        }                                                                                      \
+    }                                                                                          \
+    BATCH_LOOP(NAME)
+
+/* one input -> two outputs, FN(const in *, out0 *, out1 *, n) */
+#define BATCH_1_2(NAME, FN, IN, OUT0, OUT1)                                                    \
+    BATCH_1_2_T(NAME##_d, FN, , double, IN, OUT0, OUT1)                                        \
+    BATCH_1_2_T(NAME##_f, FN##f, f, float, IN, OUT0, OUT1)
+#define BATCH_1_2_T(NAME, FN, S, T, IN, OUT0, OUT1)                                            \
+    static void NAME##_piece(void *ctx, size_t begin, size_t end)                              \
+    {                                                                                          \
+        const batch_ctx *c = ctx;                                                              \
+        const npy_intp *st = c->steps, *core0 = st + 3, *core1 = core0 + NCORE_##IN;           \
+        const npy_intp *core2 = core1 + NCORE_##OUT0;                                          \
+        const int packed[3] = {IS_PACKED(IN, T, st[0], core0), IS_PACKED(OUT0, T, st[1], core1), \
+                               IS_PACKED(OUT1, T, st[2], core2)};                              \
+        const npy_intp n = (npy_intp)(end - begin);                                            \
+        const npy_intp run = packed[0] && packed[1] && packed[2] ? n : BATCH_BUF;              \
+        qn_##IN##S b0[BATCH_BUF];                                                              \
+        qn_##OUT0##S b1[BATCH_BUF];                                                            \
+        qn_##OUT1##S b2[BATCH_BUF];                                                            \
+        npy_intp j, k, m;                                                                      \
+        for (j = 0; j < n; j += m) {                                                           \
+            m = n - j < run ? n - j : run;                                                     \
+            BATCH_IN(IN, S, T, 0, b0);                                                         \
+            qn_##OUT0##S *p1 = packed[1] ? (qn_##OUT0##S *)(void *)BATCH_AT(1) : b1;          \
+            qn_##OUT1##S *p2 = packed[2] ? (qn_##OUT1##S *)(void *)BATCH_AT(2) : b2;          \
+            FN(p0, p1, p2, (size_t)m);                                                         \
+            BATCH_OUT(OUT0, T, 1, b1);                                                         \
+            BATCH_OUT(OUT1, T, 2, b2);                                                         \
+        }                                                                                      \
+    }                                                                                          \
+    BATCH_LOOP(NAME)
+
+/* three inputs -> one output, FN(const in0 *, const in1 *, const in2 *, out *, n) */
+#define BATCH_3_1(NAME, FN, IN0, IN1, IN2, OUT)                                                \
+    BATCH_3_1_T(NAME##_d, FN, , double, IN0, IN1, IN2, OUT)                                    \
+    BATCH_3_1_T(NAME##_f, FN##f, f, float, IN0, IN1, IN2, OUT)
+#define BATCH_3_1_T(NAME, FN, S, T, IN0, IN1, IN2, OUT)                                        \
+    static void NAME##_piece(void *ctx, size_t begin, size_t end)                              \
+    {                                                                                          \
+        const batch_ctx *c = ctx;                                                              \
+        const npy_intp *st = c->steps, *core0 = st + 4, *core1 = core0 + NCORE_##IN0;          \
+        const npy_intp *core2 = core1 + NCORE_##IN1, *core3 = core2 + NCORE_##IN2;             \
+        const int packed[4] = {IS_PACKED(IN0, T, st[0], core0), IS_PACKED(IN1, T, st[1], core1), \
+                               IS_PACKED(IN2, T, st[2], core2), IS_PACKED(OUT, T, st[3], core3)}; \
+        const npy_intp n = (npy_intp)(end - begin);                                            \
+        const npy_intp run = packed[0] && packed[1] && packed[2] && packed[3] ? n : BATCH_BUF; \
+        qn_##IN0##S b0[BATCH_BUF];                                                             \
+        qn_##IN1##S b1[BATCH_BUF];                                                             \
+        qn_##IN2##S b2[BATCH_BUF];                                                             \
+        qn_##OUT##S b3[BATCH_BUF];                                                             \
+        npy_intp j, k, m;                                                                      \
+        for (j = 0; j < n; j += m) {                                                           \
+            m = n - j < run ? n - j : run;                                                     \
+            BATCH_IN(IN0, S, T, 0, b0);                                                        \
+            BATCH_IN(IN1, S, T, 1, b1);                                                        \
+            BATCH_IN(IN2, S, T, 2, b2);                                                        \
+            qn_##OUT##S *p3 = packed[3] ? (qn_##OUT##S *)(void *)BATCH_AT(3) : b3;            \
+            FN(p0, p1, p2, p3, (size_t)m);                                                     \
+            BATCH_OUT(OUT, T, 3, b3);                                                          \
         }                                                                                      \
     }                                                                                          \
     BATCH_LOOP(NAME)
@@ -416,8 +459,8 @@ DELTA_THETA_LOOP_T(apply_delta_theta_f, f, float, 1)
 DELTA_THETA_LOOP_T(apply_delta_theta_plain_d, , double, 0)
 DELTA_THETA_LOOP_T(apply_delta_theta_plain_f, f, float, 0)
 
-LOOP_2_1(axis_angle_to_quat, qn_axis_angle_to_quat, vec3, real, quat)
-LOOP_1_2(quat_to_axis_angle, qn_quat_to_axis_angle, axis_angle, quat, vec3, axis, real, angle)
+BATCH_2_1(axis_angle_to_quat, qn_axis_angle_to_quat_n, vec3, real, quat)
+BATCH_1_2(quat_to_axis_angle, qn_quat_to_axis_angle_n, quat, vec3, real)
 BATCH_1_1(quat_to_ypr, qn_quat_to_ypr_n, quat, ypr)
 BATCH_1_1(ypr_to_quat, qn_ypr_to_quat_n, ypr, quat)
 BATCH_1_1(quat_to_dcm, qn_quat_to_dcm_n, quat, dcm)
@@ -432,17 +475,17 @@ BATCH_1_1(normalize, qn_normalize_n, quat, quat)
 LOOP_1_1(normalize_canonical, qn_normalize_canonical, quat, quat)
 BATCH_2_1(to_body, qn_to_body_n, quat, vec3, vec3)
 BATCH_2_1(to_ref, qn_to_ref_n, quat, vec3, vec3)
-LOOP_1_1(rotvec_to_quat, qn_rotvec_to_quat, vec3, quat)
-LOOP_1_1(quat_to_rotvec, qn_quat_to_rotvec, quat, vec3)
+BATCH_1_1(rotvec_to_quat, qn_rotvec_to_quat_n, vec3, quat)
+BATCH_1_1(quat_to_rotvec, qn_quat_to_rotvec_n, quat, vec3)
 LOOP_2_1(angle_between, qn_angle_between, quat, quat, real)
 LOOP_3_1(slerp, qn_slerp, quat, quat, real, quat)
 LOOP_2_1(body_rate, qn_body_rate, quat, quat, vec3)
-LOOP_3_1(propagate, qn_propagate, quat, vec3, real, quat)
+BATCH_3_1(propagate, qn_propagate_n, quat, vec3, real, quat)
 LOOP_3_1(propagate_rk4, qn_propagate_rk4, quat, vec3, real, quat)
-LOOP_1_1(quat_to_mrp, qn_quat_to_mrp, quat, vec3)
-LOOP_1_1(mrp_to_quat, qn_mrp_to_quat, vec3, quat)
-LOOP_1_1(quat_to_gibbs, qn_quat_to_gibbs, quat, vec3)
-LOOP_1_1(gibbs_to_quat, qn_gibbs_to_quat, vec3, quat)
+BATCH_1_1(quat_to_mrp, qn_quat_to_mrp_n, quat, vec3)
+BATCH_1_1(mrp_to_quat, qn_mrp_to_quat_n, vec3, quat)
+BATCH_1_1(quat_to_gibbs, qn_quat_to_gibbs_n, quat, vec3)
+BATCH_1_1(gibbs_to_quat, qn_gibbs_to_quat_n, vec3, quat)
 
 /* The Euler-sequence functions: one gufunc per sequence, made by the same loop
  * macros. The sequence is the loop's data pointer (numpy's per-loop static
