@@ -276,7 +276,8 @@ qn_quatf qn_align_resultf(const qn_align_accf *acc);
 /* ---- batches ---------------------------------------------------------------- */
 
 /* The conversions and operations over contiguous arrays of n values:
- * out[i] = f(in[i]) (and f(p[i], q[i])), each element the function of its own
+ * out[i] = f(in[i]) (and f(a[i], b[i]), f(a[i], b[i], c[i]); a function with two
+ * results writes each to an array of its own), each element the function of its own
  * input alone, whatever n and wherever it sits in the array. Invalid elements
  * give NaN as in the single-value functions. An output may be the very array
  * of an input of the same type (in place); other overlap is not allowed.

@@ -2,7 +2,9 @@
  * kernels.h — the batch kernels and their drivers, written once in vector
  * operations (V_*, M_*: lanes of QN_REAL and masks over them) for every
  * instruction set and precision; avx2.h, avx512.h and neon.h define those
- * operations and include this file after elementary.h. Not a public header.
+ * operations and include this file after elementary.h. The kernels of a family
+ * of functions may have a file of their own, included at the end (after the
+ * drivers): kernels_vectors.h. Not a public header.
  *
  * The kernels are the single-value formulas of c/src/attitude/ applied to
  * QN_W elements at once, operation for operation (each says which function it

@@ -8,8 +8,8 @@
 
 /* ---- kernels --------------------------------------------------------------- */
 
-/* e (cos, sin) of half the angle, as qn_axis_angle_to_quat computes it past its checks,
- * for an axis of squared norm n2 inside scale_norm2's range (so e is not rescaled) */
+/* [e sin(angle/2) / |e|, cos(angle/2)] as qn_axis_angle_to_quat computes it past its
+ * checks, for an axis of squared norm n2 inside scale_norm2's range (e is not rescaled) */
 QN_VFN void QN_V(axis_angle_quat)(VR ex, VR ey, VR ez, VR n2, VR angle, VR *x, VR *y, VR *z,
                                   VR *w)
 {
