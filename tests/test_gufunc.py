@@ -619,6 +619,55 @@ def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) ->
             assert_bitwise(part, take(whole, slice(start, start + n)))
 
 
+# --- degrees=True converts inside the loop, with numpy's own products --------------------
+#
+# Each function's result in degrees must be, bit for bit, np.degrees of its result in
+# radians (outputs) or its result for np.radians of the input (inputs), on one and two
+# threads, for packed, strided and reversed operands and into a strided out=.
+
+# function, input kinds, the inputs that are angles, the outputs that are angles
+DEGREES: dict[str, tuple[Callable[..., Any], tuple[str, ...], tuple[int, ...], tuple[int, ...]]] = {
+    "quat_to_ypr": (qn.quat_to_ypr, ("quat",), (), (0,)),
+    "ypr_to_quat": (qn.ypr_to_quat, ("ypr",), (0,), ()),
+    "axis_angle_to_quat": (qn.axis_angle_to_quat, ("rotvec", "angle"), (1,), ()),
+    "quat_to_axis_angle": (qn.quat_to_axis_angle, ("rotation",), (), (1,)),
+    "rotvec_to_quat": (qn.rotvec_to_quat, ("rotvec",), (0,), ()),
+    "quat_to_rotvec": (qn.quat_to_rotvec, ("rotation",), (), (0,)),
+}
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", DEGREES)
+def test_degrees_are_numpys_conversion(
+    name: str, dtype: type, rng: np.random.Generator, threads: Callable[[int], None]
+) -> None:
+    func, kinds, angle_in, angle_out = DEGREES[name]
+    args = [inputs(k, N_LARGE, dtype, rng) for k in kinds]
+    with np.errstate(over="ignore"):  # degrees of huge angles overflow float32: inf
+        args = [np.degrees(a) if i in angle_in else a for i, a in enumerate(args)]
+        radians = func(*(np.radians(a) if i in angle_in else a for i, a in enumerate(args)))
+        expected = tuple(
+            np.degrees(r) if i in angle_out else r for i, r in enumerate(as_tuple(radians))
+        )
+    expected = expected if isinstance(radians, tuple) else expected[0]
+    for count in (1, 2):
+        threads(count)
+        assert_bitwise(func(*args, degrees=True), expected)
+    assert_bitwise(func(*(np.repeat(a, 2, axis=0)[::2] for a in args), degrees=True), expected)
+    assert_bitwise(
+        take(func(*(a[::-1] for a in args), degrees=True), slice(None, None, -1)), expected
+    )
+    outs = tuple(
+        np.empty(
+            (e.shape[0], *e.shape[1:-1], 2 * e.shape[-1]) if e.ndim > 1 else 2 * e.shape[0], dtype
+        )
+        for e in as_tuple(expected)
+    )
+    strided = tuple(o[..., ::2] if o.ndim > 1 else o[::2] for o in outs)
+    func(*args, degrees=True, out=strided if isinstance(expected, tuple) else strided[0])
+    assert_bitwise(tuple(np.ascontiguousarray(o) for o in strided), as_tuple(expected))
+
+
 # --- the batch functions give the bits of the single-value functions ----------------------
 #
 # The binding reaches the single-value qn_quat_to_euler and qn_euler_to_quat through the

@@ -64,7 +64,9 @@ def axis_angle_to_quat(
     >>> qn.axis_angle_to_quat([0, 0, 1], 90, degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.axis_angle_to_quat(axis, to_radians(angle, degrees), out=out)
+    return (_ext.axis_angle_to_quat_degrees if degrees else _ext.axis_angle_to_quat)(
+        axis, angle, out=out
+    )
 
 
 @gufunc(_ext.quat_to_axis_angle)
@@ -109,8 +111,8 @@ def quat_to_axis_angle(
     >>> round(float(qn.quat_to_axis_angle([0, 0, 1, 1], degrees=True)[1]), 12)
     90.0
     """
-    axis, angle = _ext.quat_to_axis_angle(q) if out is None else _ext.quat_to_axis_angle(q, out=out)
-    return axis, from_radians(angle, degrees)
+    core = _ext.quat_to_axis_angle_degrees if degrees else _ext.quat_to_axis_angle
+    return core(q) if out is None else core(q, out=out)
 
 
 @gufunc(_ext.quat_to_ypr)

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _ext
-from ._api import Array, from_radians, gufunc, to_radians
+from ._api import Array, from_radians, gufunc
 
 __all__ = [
     "align",
@@ -215,7 +215,7 @@ def rotvec_to_quat(r: ArrayLike, degrees: bool = False, out: Array | None = None
     >>> qn.rotvec_to_quat([0, 0, 90], degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _ext.rotvec_to_quat(to_radians(r, degrees), out=out)
+    return (_ext.rotvec_to_quat_degrees if degrees else _ext.rotvec_to_quat)(r, out=out)
 
 
 @gufunc(_ext.quat_to_rotvec)
@@ -246,7 +246,7 @@ def quat_to_rotvec(q: ArrayLike, degrees: bool = False, out: Array | None = None
     >>> qn.quat_to_rotvec([0, 0, 1, 1], degrees=True).round(12)
     array([ 0.,  0., 90.])
     """
-    return from_radians(_ext.quat_to_rotvec(q, out=out), degrees)
+    return (_ext.quat_to_rotvec_degrees if degrees else _ext.quat_to_rotvec)(q, out=out)
 
 
 @gufunc(_ext.angle_between)

@@ -304,10 +304,10 @@ typedef struct {
         const batch_ctx *c = ctx;                                                              \
         const npy_intp *st = c->steps, *core0 = st + 3, *core1 = core0 + NCORE_##IN;           \
         const npy_intp *core2 = core1 + NCORE_##OUT0;                                          \
-        const int packed[3] = {IS_PACKED(IN, T, st[0], core0), IS_PACKED(OUT0, T, st[1], core1), \
+        const int packed[3] = {PASS_AS_IS(IN, T, 0, core0), IS_PACKED(OUT0, T, st[1], core1),  \
                                IS_PACKED(OUT1, T, st[2], core2)};                              \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1] && packed[2] ? n : BATCH_BUF;              \
+        const npy_intp run = packed[0] && packed[1] && packed[2] && !c->degrees ? n : BATCH_BUF; \
         qn_##IN##S b0[BATCH_BUF];                                                              \
         qn_##OUT0##S b1[BATCH_BUF];                                                            \
         qn_##OUT1##S b2[BATCH_BUF];                                                            \
@@ -315,9 +315,12 @@ typedef struct {
         for (j = 0; j < n; j += m) {                                                           \
             m = n - j < run ? n - j : run;                                                     \
             BATCH_IN(IN, S, T, 0, b0);                                                         \
+            DEGREES_IN(IN, S, T, 0, b0);                                                       \
             qn_##OUT0##S *p1 = packed[1] ? (qn_##OUT0##S *)(void *)BATCH_AT(1) : b1;          \
             qn_##OUT1##S *p2 = packed[2] ? (qn_##OUT1##S *)(void *)BATCH_AT(2) : b2;          \
             FN(p0, p1, p2, (size_t)m);                                                         \
+            DEGREES_OUT(OUT0, S, T, 1, p1);                                                    \
+            DEGREES_OUT(OUT1, S, T, 2, p2);                                                    \
             BATCH_OUT(OUT0, T, 1, b1);                                                         \
             BATCH_OUT(OUT1, T, 2, b2);                                                         \
         }                                                                                      \
@@ -334,10 +337,11 @@ typedef struct {
         const batch_ctx *c = ctx;                                                              \
         const npy_intp *st = c->steps, *core0 = st + 4, *core1 = core0 + NCORE_##IN0;          \
         const npy_intp *core2 = core1 + NCORE_##IN1, *core3 = core2 + NCORE_##IN2;             \
-        const int packed[4] = {IS_PACKED(IN0, T, st[0], core0), IS_PACKED(IN1, T, st[1], core1), \
-                               IS_PACKED(IN2, T, st[2], core2), IS_PACKED(OUT, T, st[3], core3)}; \
+        const int packed[4] = {PASS_AS_IS(IN0, T, 0, core0), PASS_AS_IS(IN1, T, 1, core1),     \
+                               PASS_AS_IS(IN2, T, 2, core2), IS_PACKED(OUT, T, st[3], core3)};  \
         const npy_intp n = (npy_intp)(end - begin);                                            \
-        const npy_intp run = packed[0] && packed[1] && packed[2] && packed[3] ? n : BATCH_BUF; \
+        const npy_intp run =                                                                   \
+            packed[0] && packed[1] && packed[2] && packed[3] && !c->degrees ? n : BATCH_BUF;   \
         qn_##IN0##S b0[BATCH_BUF];                                                             \
         qn_##IN1##S b1[BATCH_BUF];                                                             \
         qn_##IN2##S b2[BATCH_BUF];                                                             \
@@ -348,8 +352,12 @@ typedef struct {
             BATCH_IN(IN0, S, T, 0, b0);                                                        \
             BATCH_IN(IN1, S, T, 1, b1);                                                        \
             BATCH_IN(IN2, S, T, 2, b2);                                                        \
+            DEGREES_IN(IN0, S, T, 0, b0);                                                      \
+            DEGREES_IN(IN1, S, T, 1, b1);                                                      \
+            DEGREES_IN(IN2, S, T, 2, b2);                                                      \
             qn_##OUT##S *p3 = packed[3] ? (qn_##OUT##S *)(void *)BATCH_AT(3) : b3;            \
             FN(p0, p1, p2, p3, (size_t)m);                                                     \
+            DEGREES_OUT(OUT, S, T, 3, p3);                                                     \
             BATCH_OUT(OUT, T, 3, b3);                                                          \
         }                                                                                      \
     }                                                                                          \
@@ -569,8 +577,8 @@ typedef struct {
 } gufunc_spec;
 
 static gufunc_spec specs[] = {
-    {"axis_angle_to_quat", LOOPS(axis_angle_to_quat), TYPES3, 2, 1, "(3),()->(4)", 0},
-    {"quat_to_axis_angle", LOOPS(quat_to_axis_angle), TYPES3, 1, 2, "(4)->(3),()", 0},
+    {"axis_angle_to_quat", LOOPS(axis_angle_to_quat), TYPES3, 2, 1, "(3),()->(4)", 1u << 1},
+    {"quat_to_axis_angle", LOOPS(quat_to_axis_angle), TYPES3, 1, 2, "(4)->(3),()", 1u << 2},
     {"quat_to_ypr", LOOPS(quat_to_ypr), TYPES2, 1, 1, "(4)->(3)", 1u << 1},
     {"ypr_to_quat", LOOPS(ypr_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
     {"quat_to_dcm", LOOPS(quat_to_dcm), TYPES2, 1, 1, "(4)->(3,3)", 0},
@@ -585,8 +593,8 @@ static gufunc_spec specs[] = {
     {"normalize_canonical", LOOPS(normalize_canonical), TYPES2, 1, 1, "(4)->(4)", 0},
     {"to_body", LOOPS(to_body), TYPES3, 2, 1, "(4),(3)->(3)", 0},
     {"to_ref", LOOPS(to_ref), TYPES3, 2, 1, "(4),(3)->(3)", 0},
-    {"rotvec_to_quat", LOOPS(rotvec_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
-    {"quat_to_rotvec", LOOPS(quat_to_rotvec), TYPES2, 1, 1, "(4)->(3)", 0},
+    {"rotvec_to_quat", LOOPS(rotvec_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
+    {"quat_to_rotvec", LOOPS(quat_to_rotvec), TYPES2, 1, 1, "(4)->(3)", 1u << 1},
     {"angle_between", LOOPS(angle_between), TYPES3, 2, 1, "(4),(4)->()", 0},
     {"slerp", LOOPS(slerp), TYPES4, 3, 1, "(4),(4),()->(4)", 0},
     {"mean", LOOPS(mean), TYPES3, 2, 1, "(n,4),(n)->(4)", 0},
