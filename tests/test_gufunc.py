@@ -497,10 +497,23 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
     elif kind == "dcm":
         x = qn.quat_to_dcm(inputs("quat", n, np.float64, rng))
         x[5::73, 1] *= -1  # a reflection: invalid
+    elif kind == "dcm_lock":  # dcm_to_ypr's exact lock (C00 = C01 = 0) and next to it
+        x = inputs("dcm", n, dtype, rng).astype(np.float64)
+        x[9::59, 0, :] = [0, 0, -1]
+        x[10::53, 0, :2] *= 1e-9
     elif kind == "ypr":
         x = rng.uniform(-4, 4, (n, 3))
         x[6::71, 0] = 1e7  # beyond the vector argument reduction
         x[7::67, 2] = np.inf
+    elif kind == "proper":  # the middle angle at and next to proper Euler's locks, 0 and pi
+        x = inputs("ypr", n, dtype, rng).astype(np.float64)
+        x[11::47, 1] = 0
+        x[12::43, 1] = np.pi + 1e-9
+    elif kind == "quat_lock":  # at the locks of the sequences below: w = 0 and x = 0 (XYX)
+        x = inputs("quat", n, dtype, rng).astype(np.float64)
+        x[13::41, [0, 3]] = 0
+        x[14::37, [1, 2]] = 0  # y = z = 0
+        x[15::31, 0] *= 1e-12
     else:
         x = rng.standard_normal((n, 3))
         x[8::61] = 0
@@ -515,6 +528,18 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
     "multiply": (qn.multiply, ("quat", "quat")),
     "to_body": (qn.to_body, ("quat", "vec")),
     "to_ref": (qn.to_ref, ("quat", "vec")),
+    "ypr_to_dcm": (qn.ypr_to_dcm, ("ypr",)),
+    "dcm_to_ypr": (qn.dcm_to_ypr, ("dcm_lock",)),
+    # a few of the 24 sequences (the C test checks them all): Tait-Bryan and proper Euler,
+    # intrinsic and extrinsic
+    **{
+        f"quat_to_euler_{seq}": (_ext.quat_to_euler[seq], ("quat_lock",))
+        for seq in ("XYZ", "zyx", "XYX", "zxz", "YZX")
+    },
+    **{
+        f"euler_to_quat_{seq}": (_ext.euler_to_quat[seq], (kind,))
+        for seq, kind in (("XYZ", "ypr"), ("zyx", "ypr"), ("XYX", "proper"), ("zxz", "proper"))
+    },
 }
 
 
@@ -574,12 +599,12 @@ def test_each_element_alone(name: str, dtype: type, rng: np.random.Generator) ->
 
 # --- the batch functions give the bits of the single-value functions ----------------------
 #
-# The binding reaches the single-value qn_quat_to_euler and qn_euler_to_quat through the
-# 24-sequence gufuncs (one element at a time), and the batch qn_quat_to_ypr_n and
-# qn_ypr_to_quat_n (vector code, on several threads) through quat_to_ypr and ypr_to_quat;
-# "ZYX" is yaw, pitch, roll, so the two must agree bit for bit, on the reference inputs and
-# on random ones of every kind. The other batch functions have no single-value gufunc: the
-# C test c/tests/attitude/test_scalar_batch.h checks them.
+# The binding reaches the batch qn_quat_to_ypr_n and qn_ypr_to_quat_n through quat_to_ypr
+# and ypr_to_quat, and the batch qn_quat_to_euler_n and qn_euler_to_quat_n (the kernels of
+# each axis triple, entered by the sequence) through the 24-sequence gufuncs; "ZYX" is yaw,
+# pitch, roll, so the two must agree bit for bit, on the reference inputs and on random
+# ones of every kind. That each batch function has the bits of its single-value function
+# is checked by the C test c/tests/attitude/test_scalar_batch.h, which calls both.
 
 REFERENCE_DATA = Path(__file__).parent / "reference" / "data"
 N_SCALAR_BATCH = 200_000

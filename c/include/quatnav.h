@@ -303,6 +303,15 @@ void qn_to_body_n(const qn_quat *q, const qn_vec3 *v_ref, qn_vec3 *v_body, size_
 void qn_to_body_nf(const qn_quatf *q, const qn_vec3f *v_ref, qn_vec3f *v_body, size_t n);
 void qn_to_ref_n(const qn_quat *q, const qn_vec3 *v_body, qn_vec3 *v_ref, size_t n);
 void qn_to_ref_nf(const qn_quatf *q, const qn_vec3f *v_body, qn_vec3f *v_ref, size_t n);
+void qn_ypr_to_dcm_n(const qn_ypr *ypr, qn_dcm *C, size_t n);
+void qn_ypr_to_dcm_nf(const qn_yprf *ypr, qn_dcmf *C, size_t n);
+void qn_dcm_to_ypr_n(const qn_dcm *C, qn_ypr *ypr, size_t n);
+void qn_dcm_to_ypr_nf(const qn_dcmf *C, qn_yprf *ypr, size_t n);
+/* the Euler angles of seq and back (an invalid seq: NaN everywhere) */
+void qn_quat_to_euler_n(const qn_quat *q, qn_euler_seq seq, qn_euler *angles, size_t n);
+void qn_quat_to_euler_nf(const qn_quatf *q, qn_euler_seq seq, qn_eulerf *angles, size_t n);
+void qn_euler_to_quat_n(const qn_euler *angles, qn_euler_seq seq, qn_quat *q, size_t n);
+void qn_euler_to_quat_nf(const qn_eulerf *angles, qn_euler_seq seq, qn_quatf *q, size_t n);
 
 /* Which code the batch functions run in this process: "avx512", "avx2+fma", "neon" or
  * "scalar". */

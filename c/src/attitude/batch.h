@@ -57,10 +57,30 @@
             out[i] = QN_S(qn_##NAME)(a[i], b[i]);                                              \
     }
 
+/* one input, one output, an Euler sequence: the kernels take its intrinsic axes */
+#define QN_BATCH_SEQ(NAME, IN_T, OUT_T, NAN_OUT)                                              \
+    void QN_S(qn_##NAME##_n)(const IN_T *in, qn_euler_seq seq, OUT_T *out, size_t n)           \
+    {                                                                                          \
+        size_t i;                                                                              \
+        int ax[3];                                                                             \
+        if (!qn_seq_intrinsic(seq, ax)) {                                                      \
+            for (i = 0; i < n; i++)                                                            \
+                out[i] = NAN_OUT;                                                              \
+            return;                                                                            \
+        }                                                                                      \
+        QN_BATCH_RUN(NAME##_n, (QN_IN(in), ax[0], ax[1], ax[2], seq.extrinsic, QN_OUT(out), n)) \
+        for (i = 0; i < n; i++)                                                                \
+            out[i] = QN_S(qn_##NAME)(in[i], seq);                                              \
+    }
+
 QN_BATCH1(quat_to_ypr, QN_QUAT, QN_YPR)
 QN_BATCH1(ypr_to_quat, QN_YPR, QN_QUAT)
 QN_BATCH1(quat_to_dcm, QN_QUAT, QN_DCM)
 QN_BATCH1(dcm_to_quat, QN_DCM, QN_QUAT)
+QN_BATCH1(ypr_to_dcm, QN_YPR, QN_DCM)
+QN_BATCH1(dcm_to_ypr, QN_DCM, QN_YPR)
+QN_BATCH_SEQ(quat_to_euler, QN_QUAT, QN_EULER, QN_S(nan_euler))
+QN_BATCH_SEQ(euler_to_quat, QN_EULER, QN_QUAT, QN_S(nan_quat))
 QN_BATCH2(multiply, QN_QUAT, QN_QUAT, QN_QUAT)
 QN_BATCH2(to_body, QN_QUAT, QN_VEC3, QN_VEC3)
 QN_BATCH2(to_ref, QN_QUAT, QN_VEC3, QN_VEC3)
@@ -70,3 +90,4 @@ QN_BATCH2(to_ref, QN_QUAT, QN_VEC3, QN_VEC3)
 #undef QN_OUT
 #undef QN_BATCH1
 #undef QN_BATCH2
+#undef QN_BATCH_SEQ

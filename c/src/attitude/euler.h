@@ -162,15 +162,14 @@ QN_QUAT QN_S(qn_ypr_to_quat)(QN_YPR ypr)
     return QN_S(quat_of_euler)(t, 2, 1, 0);
 }
 
-/* The public functions take any sequence: an extrinsic a0-a1-a2 is the intrinsic
- * a2-a1-a0 with the angles reversed (qn_seq_intrinsic, euler_seq.h). */
-QN_EULER QN_S(qn_quat_to_euler)(QN_QUAT q, qn_euler_seq seq)
+/* The angles of the intrinsic sequence i-j-k in the order of the sequence asked for: the
+ * intrinsic one (ext = 0), or the extrinsic one that is it reversed (ext = 1); NaN for an
+ * invalid q. The single-value and the batch functions (their lanes that need it) alike. */
+static QN_EULER QN_S(euler_angles)(QN_QUAT q, int i, int j, int k, int ext)
 {
     QN_EULER r;
     QN_REAL t[3];
-    int ax[3];
-    const int ext = seq.extrinsic;
-    if (!qn_seq_intrinsic(seq, ax) || !QN_S(euler_of_quat)(q, ax[0], ax[1], ax[2], ext, t))
+    if (!QN_S(euler_of_quat)(q, i, j, k, ext, t))
         return QN_S(nan_euler);
     r.first = t[ext ? 2 : 0];
     r.second = t[1];
@@ -178,17 +177,31 @@ QN_EULER QN_S(qn_quat_to_euler)(QN_QUAT q, qn_euler_seq seq)
     return r;
 }
 
+/* The quaternion of angles a[0..2] in the order of the sequence asked for (as
+ * euler_angles) */
+static QN_QUAT QN_S(euler_quat)(const QN_REAL a[3], int i, int j, int k, int ext)
+{
+    const QN_REAL t[3] = {a[ext ? 2 : 0], a[1], a[ext ? 0 : 2]};
+    return QN_S(quat_of_euler)(t, i, j, k);
+}
+
+/* The public functions take any sequence: an extrinsic a0-a1-a2 is the intrinsic
+ * a2-a1-a0 with the angles reversed (qn_seq_intrinsic, euler_seq.h). */
+QN_EULER QN_S(qn_quat_to_euler)(QN_QUAT q, qn_euler_seq seq)
+{
+    int ax[3];
+    if (!qn_seq_intrinsic(seq, ax))
+        return QN_S(nan_euler);
+    return QN_S(euler_angles)(q, ax[0], ax[1], ax[2], seq.extrinsic);
+}
+
 QN_QUAT QN_S(qn_euler_to_quat)(QN_EULER angles, qn_euler_seq seq)
 {
-    QN_REAL t[3];
+    const QN_REAL a[3] = {angles.first, angles.second, angles.third};
     int ax[3];
-    const int ext = seq.extrinsic;
     if (!qn_seq_intrinsic(seq, ax))
         return QN_S(nan_quat);
-    t[0] = ext ? angles.third : angles.first;
-    t[1] = angles.second;
-    t[2] = ext ? angles.first : angles.third;
-    return QN_S(quat_of_euler)(t, ax[0], ax[1], ax[2]);
+    return QN_S(euler_quat)(a, ax[0], ax[1], ax[2], seq.extrinsic);
 }
 
 int QN_S(qn_gimbal_locked)(QN_QUAT q, qn_euler_seq seq, QN_REAL tol)

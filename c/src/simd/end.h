@@ -1,8 +1,9 @@
 /*
- * end.h — the end of a backend: undefines the macros of elementary.h and
- * kernels.h and the vector types and operations every backend defines, so
- * that the next backend or precision can define them anew. Included last by
- * each backend (scalar.h, avx2.h, avx512.h, neon.h). Not a public header.
+ * end.h — the end of a backend: undefines the macros of elementary.h,
+ * kernels.h and kernels_euler.h and the vector types and operations every
+ * backend defines, so that the next backend or precision can define them anew.
+ * Included last by each backend (scalar.h, avx2.h, avx512.h, neon.h). Not a
+ * public header.
  */
 
 /* elementary.h and kernels.h */
@@ -34,6 +35,10 @@
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
+/* kernels_euler.h */
+#undef QN_V_NEG
+#undef QN_V_DRIVER_AXES
+#undef QN_V_AXES
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V

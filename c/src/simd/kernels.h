@@ -37,70 +37,6 @@
 
 /* ---- kernels: one block of QN_W elements, packed reals in and out ---------- */
 
-/* mirrors qn_quat_to_ypr (Bernardes & Viollet 2022); where |Z1|^2 |Z2|^2 is below the
- * normal range it goes to it too: the exact locks (a = b = 0 or c = d = 0, where only
- * yaw -+ roll is defined) and the products that would underflow (components spanning
- * the exponent range), which the single-value function rescales */
-QN_VFN void QN_V(quat_to_ypr_block)(const QN_REAL *in, QN_REAL *out)
-{
-    const VR two = QN_VC(2);
-    VR x, y, z, w, a, b, c, d, n12, pitch, yaw;
-    QN_YPR fix[QN_W];
-    int slow, l;
-    QN_V(load4)(in, &x, &y, &z, &w);
-    a = V_SUB(w, y);
-    b = V_ADD(x, z);
-    c = V_ADD(w, y);
-    d = V_SUB(z, x);
-    n12 = V_MUL(V_ADD(V_MUL(a, a), V_MUL(b, b)), V_ADD(V_MUL(c, c), V_MUL(d, d)));
-    slow = QN_V_OFF_RANGE(V_ADD(V_ADD(V_ADD(V_MUL(x, x), V_MUL(y, y)), V_MUL(z, z)), V_MUL(w, w))) |
-           (M_BITS(V_GE(n12, QN_VC(QN_REAL_MIN))) ^ M_ALL_BITS);
-    QN_V_FIX_IN(QN_S(qn_quat_to_ypr)(QN_V_AT(QN_QUAT, in)));
-    /* the fast lanes' squared norms bound every operand far below QN_REAL_MAX / 4, and
-     * their n12 is normal */
-    pitch = QN_V(atan2_known)(V_MUL(two, V_SUB(V_MUL(w, y), V_MUL(x, z))), V_SQRT(n12),
-                              QN_V_X_POSITIVE | QN_V_BOUNDED);
-    yaw = QN_V(arg)(V_ADD(V_MUL(a, d), V_MUL(b, c)), V_SUB(V_MUL(a, c), V_MUL(b, d)),
-                    QN_V_BOUNDED);
-    QN_V(store3)(out, 3, yaw, pitch,
-                 QN_V(arg)(V_SUB(V_MUL(b, c), V_MUL(a, d)), V_ADD(V_MUL(a, c), V_MUL(b, d)),
-                           QN_V_BOUNDED),
-                 V_NEXT(yaw));
-    QN_V_FIX_OUT(QN_YPR, out);
-}
-
-/* mirrors qn_ypr_to_quat */
-QN_VFN void QN_V(ypr_to_quat_block)(const QN_REAL *in, QN_REAL *out)
-{
-    const VR half = QN_VC(0.5);
-    VR yaw, pitch, roll, ca, sa, cb, sb, cr, sr, x, y, z, w, ccb, scb, csb, ssb;
-    VM neg;
-    QN_QUAT fix[QN_W];
-    int slow, l;
-    QN_V(load3)(in, 3, &yaw, &pitch, &roll);
-    /* a non-finite angle: the single-value function's NaN */
-    slow = M_BITS(M_AND(M_AND(V_LE(V_ABS(yaw), QN_VC(QN_REAL_MAX)),
-                              V_LE(V_ABS(pitch), QN_VC(QN_REAL_MAX))),
-                        V_LE(V_ABS(roll), QN_VC(QN_REAL_MAX)))) ^
-           M_ALL_BITS;
-    QN_V_FIX_IN(QN_S(qn_ypr_to_quat)(QN_V_AT(QN_YPR, in)));
-    QN_V(sincos)(V_MUL(yaw, half), &sa, &ca);
-    QN_V(sincos)(V_MUL(pitch, half), &sb, &cb);
-    QN_V(sincos)(V_MUL(roll, half), &sr, &cr);
-    /* q = qz(yaw) qy(pitch) qx(roll), Hamilton product */
-    ccb = V_MUL(ca, cb);
-    ssb = V_MUL(sa, sb);
-    csb = V_MUL(ca, sb);
-    scb = V_MUL(sa, cb);
-    x = V_SUB(V_MUL(ccb, sr), V_MUL(ssb, cr));
-    y = V_ADD(V_MUL(csb, cr), V_MUL(scb, sr));
-    z = V_SUB(V_MUL(scb, cr), V_MUL(csb, sr));
-    w = V_ADD(V_MUL(ccb, cr), V_MUL(ssb, sr));
-    neg = V_LT(w, QN_VC(0));
-    QN_V(store4)(out, V_NEG_IF(neg, x), V_NEG_IF(neg, y), V_NEG_IF(neg, z), V_NEG_IF(neg, w));
-    QN_V_FIX_OUT(QN_QUAT, out);
-}
-
 /* a block of DCMs row by row (each row's fourth lane: the next row's first entry) */
 QN_VFN void QN_V(store9)(QN_REAL *p, const VR m[9])
 {
@@ -273,8 +209,6 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         }                                                                                      \
     }
 
-QN_V_DRIVER1(quat_to_ypr_n, QN_V(quat_to_ypr_block), 4, 3)
-QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4)
 QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9)
 QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4)
 
@@ -310,3 +244,5 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
 QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
 QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
 QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
+
+#include "kernels_euler.h"

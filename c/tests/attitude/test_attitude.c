@@ -167,6 +167,26 @@ ADAPT(b_quat_to_dcm, BATCH1(quat_to_dcm, qn_quat, qn_dcm, Q(qn_quat, in), put_dc
       BATCH1(quat_to_dcm, qn_quatf, qn_dcmf, Q(qn_quatf, in), put_dcmf, f))
 ADAPT(b_dcm_to_quat, BATCH1(dcm_to_quat, qn_dcm, qn_quat, get_dcm(in), put_quat, ),
       BATCH1(dcm_to_quat, qn_dcmf, qn_quatf, get_dcmf(in), put_quatf, f))
+ADAPT(b_ypr_to_dcm, BATCH1(ypr_to_dcm, qn_ypr, qn_dcm, V3(qn_ypr, in), put_dcm, ),
+      BATCH1(ypr_to_dcm, qn_yprf, qn_dcmf, V3(qn_yprf, in), put_dcmf, f))
+ADAPT(b_dcm_to_ypr, BATCH1(dcm_to_ypr, qn_dcm, qn_ypr, get_dcm(in), put_ypr, ),
+      BATCH1(dcm_to_ypr, qn_dcmf, qn_yprf, get_dcmf(in), put_yprf, f))
+#define BATCH_SEQ1(NAME, IN_T, OUT_T, GET, SEQ, PUT, S)                                       \
+    {                                                                                          \
+        IN_T a_ = GET;                                                                         \
+        OUT_T r_;                                                                              \
+        qn_##NAME##_n##S(&a_, SEQ(in), &r_, 1);                                                \
+        PUT(r_, out);                                                                          \
+    }
+ADAPT(b_quat_to_euler,
+      BATCH_SEQ1(quat_to_euler, qn_quat, qn_euler, Q(qn_quat, in + 4), seq_of, put_euler, ),
+      BATCH_SEQ1(quat_to_euler, qn_quatf, qn_eulerf, Q(qn_quatf, in + 4), seq_off, put_eulerf,
+                 f))
+ADAPT(b_euler_to_quat,
+      BATCH_SEQ1(euler_to_quat, qn_euler, qn_quat, ((qn_euler){in[4], in[5], in[6]}), seq_of,
+                 put_quat, ),
+      BATCH_SEQ1(euler_to_quat, qn_eulerf, qn_quatf, ((qn_eulerf){in[4], in[5], in[6]}),
+                 seq_off, put_quatf, f))
 
 static const ref_spec refs[] = {
     {"quat_to_ypr", 4, 3, ANGLES3, 0, r_quat_to_ypr, r_quat_to_yprf},
@@ -191,6 +211,10 @@ static const ref_spec refs[] = {
     {"ypr_to_quat", 3, 4, QUAT4, 0, b_ypr_to_quat, b_ypr_to_quatf},
     {"quat_to_dcm", 4, 9, DCM9, 0, b_quat_to_dcm, b_quat_to_dcmf},
     {"dcm_to_quat", 9, 4, QUAT4, 1, b_dcm_to_quat, b_dcm_to_quatf},
+    {"ypr_to_dcm", 3, 9, DCM9, 0, b_ypr_to_dcm, b_ypr_to_dcmf},
+    {"dcm_to_ypr", 9, 3, ANGLES3, 1, b_dcm_to_ypr, b_dcm_to_yprf},
+    {"quat_to_euler", 8, 4, EULER3, 0, b_quat_to_euler, b_quat_to_eulerf},
+    {"euler_to_quat", 7, 4, QUAT4, 0, b_euler_to_quat, b_euler_to_quatf},
 };
 
 static double wrap_pi(double a) { return fabs(remainder(a, 2 * QN_PI)); }
@@ -327,7 +351,9 @@ static void test_reference_file(const char *dir, const ref_spec *spec)
     CHECK(rows > 0, "reference file has rows");
     printf("reference %-20s %-6s %4d rows, max error %.2e (double), %4d rows %.2e (float)\n",
            spec->file, spec->run == b_quat_to_ypr || spec->run == b_ypr_to_quat ||
-                               spec->run == b_quat_to_dcm || spec->run == b_dcm_to_quat
+                               spec->run == b_quat_to_dcm || spec->run == b_dcm_to_quat ||
+                               spec->run == b_ypr_to_dcm || spec->run == b_dcm_to_ypr ||
+                               spec->run == b_quat_to_euler || spec->run == b_euler_to_quat
                            ? "batch"
                            : "",
            rows, worst, rows_f, worst_f);

@@ -13,6 +13,7 @@
 #define SB_VEC3 QN_S(qn_vec3)
 #define SB_YPR QN_S(qn_ypr)
 #define SB_DCM QN_S(qn_dcm)
+#define SB_EULER QN_S(qn_euler)
 #define SB_CHUNK 4096 /* elements a batch call: whole vectors and a tail */
 #define SB_RANDOM 1000000
 
@@ -21,13 +22,17 @@ typedef struct {
     SB_YPR a[SB_CHUNK];
     SB_DCM C[SB_CHUNK];
     SB_VEC3 v[SB_CHUNK];
+    SB_QUAT e[SB_CHUNK]; /* for the Euler sequences: next to and at their locks */
+    SB_EULER t[SB_CHUNK];
 } QN_S(sb_inputs);
 
 /* the first differences found, per function */
-static long QN_S(sb_mismatch)[7];
-static const char *const QN_S(sb_names)[7] = {"quat_to_ypr_n", "ypr_to_quat_n", "quat_to_dcm_n",
-                                        "dcm_to_quat_n", "multiply_n",    "to_body_n",
-                                        "to_ref_n"};
+#define SB_NFN 11
+static long QN_S(sb_mismatch)[SB_NFN];
+static const char *const QN_S(sb_names)[SB_NFN] = {
+    "quat_to_ypr_n", "ypr_to_quat_n", "quat_to_dcm_n",   "dcm_to_quat_n",
+    "multiply_n",    "to_body_n",     "to_ref_n",        "ypr_to_dcm_n",
+    "dcm_to_ypr_n",  "quat_to_euler_n", "euler_to_quat_n"};
 
 #define SB_COMPARE(K, T, batch, single, n)                                                    \
     do {                                                                                       \
@@ -43,7 +48,7 @@ static const char *const QN_S(sb_names)[7] = {"quat_to_ypr_n", "ypr_to_quat_n", 
         }                                                                                      \
     } while (0)
 
-/* all seven batch functions over the first n inputs of in */
+/* the batch functions without a sequence over the first n inputs of in */
 static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
 {
     SB_COMPARE(0, SB_YPR, QN_S(qn_quat_to_ypr_n)(in->q, got_, n), QN_S(qn_quat_to_ypr)(in->q[i_]),
@@ -60,6 +65,42 @@ static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
                QN_S(qn_to_body)(in->q[i_], in->v[i_]), n);
     SB_COMPARE(6, SB_VEC3, QN_S(qn_to_ref_n)(in->q, in->v, got_, n),
                QN_S(qn_to_ref)(in->q[i_], in->v[i_]), n);
+    SB_COMPARE(7, SB_DCM, QN_S(qn_ypr_to_dcm_n)(in->a, got_, n), QN_S(qn_ypr_to_dcm)(in->a[i_]),
+               n);
+    SB_COMPARE(8, SB_YPR, QN_S(qn_dcm_to_ypr_n)(in->C, got_, n), QN_S(qn_dcm_to_ypr)(in->C[i_]),
+               n);
+}
+
+/* the Euler functions of sequence number s of 24 (0..11 intrinsic, in the order of
+ * sb_axes; 12..23 extrinsic) over the first ne quaternions of in->e and nt angles of
+ * in->t; an invalid sequence too, which must give NaN */
+static const int QN_S(sb_axes)[12][3] = {{0, 1, 0}, {0, 2, 0}, {1, 0, 1}, {1, 2, 1},
+                                        {2, 0, 2}, {2, 1, 2}, {0, 1, 2}, {0, 2, 1},
+                                        {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+static qn_euler_seq QN_S(sb_seq)(int s)
+{
+    qn_euler_seq seq;
+    seq.axis[0] = QN_S(sb_axes)[s % 12][0], seq.axis[1] = QN_S(sb_axes)[s % 12][1];
+    seq.axis[2] = QN_S(sb_axes)[s % 12][2], seq.extrinsic = s >= 12;
+    return seq;
+}
+static void QN_S(sb_run_seq)(const QN_S(sb_inputs) * in, size_t ne, size_t nt, int s)
+{
+    qn_euler_seq seq = QN_S(sb_seq)(s), bad = seq;
+    SB_COMPARE(9, SB_EULER, QN_S(qn_quat_to_euler_n)(in->e, seq, got_, ne),
+               QN_S(qn_quat_to_euler)(in->e[i_], seq), ne);
+    SB_COMPARE(10, SB_QUAT, QN_S(qn_euler_to_quat_n)(in->t, seq, got_, nt),
+               QN_S(qn_euler_to_quat)(in->t[i_], seq), nt);
+    if (s % 3 == 0) /* an axis twice in a row, no such axis, no such flag */
+        bad.axis[1] = bad.axis[0];
+    else if (s % 3 == 1)
+        bad.axis[2] = 3;
+    else
+        bad.extrinsic = 2;
+    SB_COMPARE(9, SB_EULER, QN_S(qn_quat_to_euler_n)(in->e, bad, got_, 5),
+               QN_S(qn_quat_to_euler)(in->e[i_], bad), 5);
+    SB_COMPARE(10, SB_QUAT, QN_S(qn_euler_to_quat_n)(in->t, bad, got_, 5),
+               QN_S(qn_euler_to_quat)(in->t[i_], bad), 5);
 }
 
 /* ---- random inputs ---------------------------------------------------------- */
@@ -167,24 +208,116 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
     }
 }
 
+/* a quaternion next to or at a lock of the intrinsic axes ax (euler.h: Z1 or Z2 small or
+ * zero), or one of sb_quat's kinds */
+static SB_QUAT QN_S(sb_lock_quat)(const int ax[3])
+{
+    const int i = ax[0], j = ax[1], m = 3 - ax[0] - ax[1];
+    const double s = (j - i + 3) % 3 == 1 ? 1 : -1;
+    SB_QUAT q = QN_S(sb_quat)();
+    double v[4], z = QN_S(sb_pick)(2) ? 1 : -1, d[2];
+    unsigned kind = QN_S(sb_pick)(4), n;
+    if (kind == 0)
+        return q;
+    v[0] = q.x, v[1] = q.y, v[2] = q.z, v[3] = q.w;
+    for (n = 0; n < 2; n++) /* kind 1: next to the lock; 2: at it; 3: tiny or huge next to it */
+        d[n] = kind == 2 ? 0 : ldexp(QN_S(sb_uniform)(), -(int)QN_S(sb_pick)(60));
+    if (ax[2] == i) { /* proper: Z1 = w + i v_i or Z2 = v_j + i s v_m */
+        if (z > 0)
+            v[3] = d[0], v[i] = d[1];
+        else
+            v[j] = d[0], v[m] = d[1];
+    } else { /* Tait-Bryan: w = -+s v_j, v_k = -+v_i */
+        v[3] = -z * s * v[j] + d[0];
+        v[ax[2]] = -z * v[i] + d[1];
+    }
+    if (kind == 3) {
+        double e = (double)QN_S(sb_scale)();
+        for (n = 0; n < 4; n++)
+            v[n] *= e;
+    }
+    q.x = (QN_REAL)v[0], q.y = (QN_REAL)v[1], q.z = (QN_REAL)v[2], q.w = (QN_REAL)v[3];
+    return q;
+}
+
+/* inputs of the Euler functions for sequence number s: the middle angle at and next to
+ * the lock values (+-pi/2, or 0 and pi for proper Euler) now and then */
+static void QN_S(sb_random_seq)(QN_S(sb_inputs) * in, int s)
+{
+    int ax[3];
+    size_t i;
+    qn_euler_seq seq = QN_S(sb_seq)(s);
+    ax[0] = seq.axis[seq.extrinsic ? 2 : 0], ax[1] = seq.axis[1];
+    ax[2] = seq.axis[seq.extrinsic ? 0 : 2];
+    for (i = 0; i < SB_CHUNK; i++) {
+        in->e[i] = QN_S(sb_lock_quat)(ax);
+        in->t[i].first = QN_S(sb_angle)(), in->t[i].second = QN_S(sb_angle)();
+        in->t[i].third = QN_S(sb_angle)();
+        if (QN_S(sb_pick)(4) == 0 && ax[0] == ax[2])
+            in->t[i].second = (QN_REAL)(QN_S(sb_pick)(2) * QN_PI +
+                                        ldexp(QN_S(sb_uniform)(), -(int)QN_S(sb_pick)(60)));
+    }
+}
+
+/* DCMs of dcm_to_ypr's cases: at the exact lock (C00 = C01 = 0), next to it, C02 = +-0 (the
+ * branch for roll), scaled by a power of two */
+static void QN_S(sb_random_dcm)(QN_S(sb_inputs) * in)
+{
+    size_t i;
+    int r, c;
+    for (i = 0; i < SB_CHUNK; i++) {
+        SB_YPR a;
+        switch (QN_S(sb_pick)(8)) {
+        case 0:
+            in->C[i].m[0][0] = 0, in->C[i].m[0][1] = QN_S(sb_pick)(2) ? 0 : -(QN_REAL)0;
+            in->C[i].m[0][2] = QN_S(sb_pick)(2) ? 1 : -1;
+            break;
+        case 1:
+        case 2:
+            a.yaw = QN_S(sb_angle)(), a.roll = QN_S(sb_angle)();
+            a.pitch = (QN_REAL)(QN_PI / 2 * (QN_S(sb_pick)(2) ? 1 : -1) +
+                                ldexp(QN_S(sb_uniform)(), -(int)QN_S(sb_pick)(60)));
+            if (QN_S(sb_pick)(4) == 0)
+                a.pitch = QN_S(sb_pick)(2) ? 0 : -(QN_REAL)0;
+            in->C[i] = QN_S(qn_ypr_to_dcm)(a);
+            break;
+        case 3: {
+            QN_REAL e = (QN_REAL)ldexp(1.0, (int)QN_S(sb_pick)(201) - 100);
+            for (r = 0; r < 3; r++)
+                for (c = 0; c < 3; c++)
+                    in->C[i].m[r][c] *= e;
+            break;
+        }
+        default:
+            break;
+        }
+    }
+}
+
 /* ---- the reference data's inputs ------------------------------------------- */
 
-/* the first nin numbers of each row of dir/name.txt into out (up to SB_CHUNK rows) */
-static size_t QN_S(sb_read)(const char *dir, const char *name, int nin, QN_REAL *out)
+/* the nin numbers after the first skip of each row of dir/name.txt into out (up to max
+ * rows) */
+static size_t QN_S(sb_read)(const char *dir, const char *name, int skip, int nin, QN_REAL *out,
+                            size_t max)
 {
     static double v[SB_CHUNK * 9];
-    int rows = read_rows(dir, name, nin, nin, v, NULL, SB_CHUNK), k;
-    for (k = 0; k < rows * nin; k++)
-        out[k] = (QN_REAL)v[k];
+    int rows = read_rows(dir, name, skip + nin, skip + nin, v, NULL, (int)max), r, k;
+    for (r = 0; r < rows; r++)
+        for (k = 0; k < nin; k++)
+            out[r * nin + k] = (QN_REAL)v[r * (skip + nin) + skip + k];
     return (size_t)rows;
 }
+#define SB_READ(dir, name, skip, nin, array, at)                                              \
+    QN_S(sb_read)(dir, name, skip, nin, (QN_REAL *)(void *)((array) + (at)), SB_CHUNK - (at))
 
 static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
 {
-    size_t nq = QN_S(sb_read)(dir, "quat_to_ypr", 4, (QN_REAL *)(void *)in->q);
-    size_t na = QN_S(sb_read)(dir, "ypr_to_quat", 3, (QN_REAL *)(void *)in->a);
-    size_t nc = QN_S(sb_read)(dir, "dcm_to_quat", 9, (QN_REAL *)(void *)in->C);
-    size_t n = nq < na ? nq : na, i;
+    size_t nq = SB_READ(dir, "quat_to_ypr", 0, 4, in->q, 0);
+    size_t na = SB_READ(dir, "ypr_to_quat", 0, 3, in->a, 0);
+    size_t nc = SB_READ(dir, "dcm_to_quat", 0, 9, in->C, 0);
+    size_t n = nq < na ? nq : na, i, ne, nt;
+    int s;
     n = n < nc ? n : nc;
     CHECK(n > 0, "reference inputs for the scalar == batch test");
     for (i = 0; i < n; i++) { /* second operands: other rows of the same files */
@@ -193,25 +326,39 @@ static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
         in->v[i].z = in->a[na - 1 - i].roll;
     }
     QN_S(sb_run)(in, n);
+    /* the DCM functions' own tables; every sequence over the Euler tables' inputs (after
+     * the sequence: a0 a1 a2 extrinsic) */
+    nc = SB_READ(dir, "dcm_to_ypr", 0, 9, in->C, 0);
+    nc += SB_READ(dir, "dcm_to_ypr_lock", 0, 9, in->C, nc);
+    na = SB_READ(dir, "ypr_to_dcm", 0, 3, in->a, 0);
+    QN_S(sb_run)(in, na < nc ? na : nc);
+    ne = SB_READ(dir, "quat_to_euler", 4, 4, in->e, 0);
+    nt = SB_READ(dir, "euler_to_quat", 4, 3, in->t, 0);
+    for (s = 0; s < 24; s++)
+        QN_S(sb_run_seq)(in, ne, nt, s);
 }
 
 static void QN_S(test_scalar_batch)(const char *dir)
 {
     static QN_S(sb_inputs) in;
     long done;
-    int k, same = 1;
+    int k, s, same = 1;
     if (dir != NULL)
         QN_S(sb_reference)(dir, &in);
-    for (done = 0; done < SB_RANDOM; done += SB_CHUNK) {
+    for (done = 0, s = 0; done < SB_RANDOM; done += SB_CHUNK, s = (s + 1) % 24) {
+        size_t n = SB_CHUNK - (size_t)(done / SB_CHUNK % 7); /* tails of each length */
         QN_S(sb_random)(&in);
-        QN_S(sb_run)(&in, SB_CHUNK - (size_t)(done / SB_CHUNK % 7)); /* tails of each length */
+        QN_S(sb_random_dcm)(&in);
+        QN_S(sb_random_seq)(&in, s); /* a sequence a chunk, each about 40000 times */
+        QN_S(sb_run)(&in, n);
+        QN_S(sb_run_seq)(&in, n, n, s);
     }
-    for (k = 0; k < 7; k++)
+    for (k = 0; k < SB_NFN; k++)
         same &= QN_S(sb_mismatch)[k] == 0;
     printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
            same ? "the same bits" : "DIFFERENT", SB_RANDOM);
-    for (k = 0; k < 7; k++)
+    for (k = 0; k < SB_NFN; k++)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
 }
 
@@ -219,6 +366,9 @@ static void QN_S(test_scalar_batch)(const char *dir)
 #undef SB_VEC3
 #undef SB_YPR
 #undef SB_DCM
+#undef SB_EULER
+#undef SB_NFN
+#undef SB_READ
 #undef SB_CHUNK
 #undef SB_RANDOM
 #undef SB_COMPARE

@@ -175,9 +175,11 @@ typedef int qn_boolf;
 #define NREAL_vec3 3
 #define NREAL_ypr 3
 #define NREAL_dcm 9
+#define NREAL_euler 3
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
 #define PACKED_vec3 PACKED_quat
 #define PACKED_ypr PACKED_quat
+#define PACKED_euler PACKED_quat
 #define PACKED_dcm(T, st) ((st)[0] == (npy_intp)(3 * sizeof(T)) && (st)[1] == (npy_intp)sizeof(T))
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
 #define BATCH_BUF 256
@@ -185,6 +187,7 @@ typedef int qn_boolf;
 typedef struct {
     char **args;
     const npy_intp *steps;
+    void *data; /* the loop's data pointer (an Euler sequence) */
 } batch_ctx;
 
 /* input K of kind X from element j of the piece on: p##K, its own memory or buffer B */
@@ -205,9 +208,9 @@ typedef struct {
     {                                                                                          \
         batch_ctx c;                                                                           \
         BEGIN_LOOP;                                                                            \
-        (void)data;                                                                            \
         c.args = args;                                                                         \
         c.steps = steps;                                                                       \
+        c.data = data;                                                                         \
         qn_parallel_for((size_t)dims[0], NAME##_piece, &c);                                    \
         END_LOOP;                                                                              \
     }
@@ -423,8 +426,8 @@ BATCH_1_1(ypr_to_quat, qn_ypr_to_quat_n, ypr, quat)
 BATCH_1_1(quat_to_dcm, qn_quat_to_dcm_n, quat, dcm)
 BATCH_1_1(dcm_to_quat, qn_dcm_to_quat_n, dcm, quat)
 LOOP_1_1(dcm_to_quat_nearest, qn_dcm_to_quat_nearest, dcm, quat)
-LOOP_1_1(ypr_to_dcm, qn_ypr_to_dcm, ypr, dcm)
-LOOP_1_1(dcm_to_ypr, qn_dcm_to_ypr, dcm, ypr)
+BATCH_1_1(ypr_to_dcm, qn_ypr_to_dcm_n, ypr, dcm)
+BATCH_1_1(dcm_to_ypr, qn_dcm_to_ypr_n, dcm, ypr)
 LOOP_2_1(quat_rate, qn_quat_rate, quat, vec3, quat)
 BATCH_2_1(multiply, qn_multiply_n, quat, quat, quat)
 LOOP_1_1(conjugate, qn_conjugate, quat, quat)
@@ -446,17 +449,18 @@ LOOP_1_1(gibbs_to_quat, qn_gibbs_to_quat, vec3, quat)
 
 /* The Euler-sequence functions: one gufunc per sequence, made by the same loop
  * macros. The sequence is the loop's data pointer (numpy's per-loop static
- * data), passed to the core by these adapters, which the loop body expands
- * where `data` is in scope. */
+ * data), passed to the core by these adapters, which the loop bodies expand
+ * where `data` (LOOP_*) or the batch context `c` (BATCH_*) is in scope. */
 #define SEQ (*(const qn_euler_seq *)data)
-#define quat_to_euler_seq(q) qn_quat_to_euler(q, SEQ)
-#define quat_to_euler_seqf(q) qn_quat_to_eulerf(q, SEQ)
-#define euler_to_quat_seq(a) qn_euler_to_quat(a, SEQ)
-#define euler_to_quat_seqf(a) qn_euler_to_quatf(a, SEQ)
+#define BATCH_SEQ (*(const qn_euler_seq *)c->data)
+#define quat_to_euler_seq_n(q, a, n) qn_quat_to_euler_n(q, BATCH_SEQ, a, n)
+#define quat_to_euler_seq_nf(q, a, n) qn_quat_to_euler_nf(q, BATCH_SEQ, a, n)
+#define euler_to_quat_seq_n(a, q, n) qn_euler_to_quat_n(a, BATCH_SEQ, q, n)
+#define euler_to_quat_seq_nf(a, q, n) qn_euler_to_quat_nf(a, BATCH_SEQ, q, n)
 #define gimbal_locked_seq(q, tol) qn_gimbal_locked(q, SEQ, tol)
 #define gimbal_locked_seqf(q, tol) qn_gimbal_lockedf(q, SEQ, tol)
-LOOP_1_1(quat_to_euler, quat_to_euler_seq, quat, euler)
-LOOP_1_1(euler_to_quat, euler_to_quat_seq, euler, quat)
+BATCH_1_1(quat_to_euler, quat_to_euler_seq_n, quat, euler)
+BATCH_1_1(euler_to_quat, euler_to_quat_seq_n, euler, quat)
 LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 
 /* float loop first: numpy picks the first loop the inputs cast to safely */
