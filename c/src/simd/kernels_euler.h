@@ -186,9 +186,10 @@ QN_V_DRIVER1(ypr_to_quat_n, QN_V(ypr_to_quat_block), 3, 4)
 QN_V_DRIVER1(ypr_to_dcm_n, QN_V(ypr_to_dcm_block), 3, 9)
 QN_V_DRIVER1(dcm_to_ypr_n, QN_V(dcm_to_ypr_block), 9, 3)
 
-/* The Euler kernels over n elements for the intrinsic axes i-j-k (QN_V_DRIVER1's loop,
- * inlined with constant axes), and the entry that picks one of the 12 axis triples; the
- * caller has checked them (qn_seq_intrinsic) */
+/* The Euler kernels over n elements for the intrinsic axes i-j-k, inlined with constant
+ * axes, and the entry that picks one of the 12 axis triples (the caller has checked them:
+ * qn_seq_intrinsic). QN_V_DRIVER1's loop, but with the one call of the kernel for the
+ * whole blocks and the padded tail alike: 24 instances of it per precision are enough code */
 #define QN_V_DRIVER_AXES(NAME, BLOCK, NI_, NO_)                                               \
     QN_VFN void QN_V(NAME##_axes)(const QN_REAL *in, QN_REAL *out, size_t n, int i, int j,     \
                                   int k, int ext)                                              \
@@ -196,13 +197,14 @@ QN_V_DRIVER1(dcm_to_ypr_n, QN_V(dcm_to_ypr_block), 9, 3)
         enum { NI = NI_, NO = NO_ };                                                           \
         QN_REAL tin[QN_W * NI], tout[QN_W * NO];                                               \
         size_t e, l;                                                                           \
-        for (e = 0; e + QN_W <= n; e += QN_W)                                                  \
-            BLOCK(in + e * NI, out + e * NO, i, j, k, ext);                                    \
-        if (e < n) {                                                                           \
-            for (l = 0; l < QN_W; l++)                                                         \
-                QN_V_TAIL(in, tin, e, n, l);                                                   \
-            BLOCK(tin, tout, i, j, k, ext);                                                    \
-            QN_V(copy_out)(out + e * NO, tout, (n - e) * NO);                                  \
+        for (e = 0; e < n; e += QN_W) {                                                        \
+            const int tail = e + QN_W > n;                                                     \
+            if (tail)                                                                          \
+                for (l = 0; l < QN_W; l++)                                                     \
+                    QN_V_TAIL(in, tin, e, n, l);                                               \
+            BLOCK(tail ? tin : in + e * NI, tail ? tout : out + e * NO, i, j, k, ext);         \
+            if (tail)                                                                          \
+                QN_V(copy_out)(out + e * NO, tout, (n - e) * NO);                              \
         }                                                                                      \
     }                                                                                          \
     QN_VENTRY void QN_V(NAME)(const QN_REAL *in, int i, int j, int k, int ext, QN_REAL *out,   \

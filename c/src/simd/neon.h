@@ -7,7 +7,9 @@
  */
 
 #define QN_V(name) QN_S(name##_neon)
-#define QN_VFN static inline
+/* helpers and kernels are always inlined, as on x86: so that constant arguments (the
+ * Euler axes, atan2_known's flags) specialize them */
+#define QN_VFN static inline __attribute__((always_inline))
 #define QN_VENTRY static
 
 #if QN_IS_FLOAT
