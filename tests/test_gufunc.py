@@ -13,6 +13,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -497,6 +498,10 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
     elif kind == "dcm":
         x = qn.quat_to_dcm(inputs("quat", n, np.float64, rng))
         x[5::73, 1] *= -1  # a reflection: invalid
+    elif kind == "dcm_lock":  # dcm_to_ypr's exact lock (C00 = C01 = 0) and next to it
+        x = inputs("dcm", n, dtype, rng).astype(np.float64)
+        x[9::59, 0, :] = [0, 0, -1]
+        x[10::53, 0, :2] *= 1e-9
     elif kind == "ypr":
         x = rng.uniform(-4, 4, (n, 3))
         x[6::71, 0] = 1e7  # beyond the vector argument reduction
@@ -524,6 +529,15 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
         x[7::67] = np.inf
         x[8::61] = 0
         x[9::59] = np.nan
+    elif kind == "proper":  # the middle angle at and next to proper Euler's locks, 0 and pi
+        x = inputs("ypr", n, dtype, rng).astype(np.float64)
+        x[11::47, 1] = 0
+        x[12::43, 1] = np.pi + 1e-9
+    elif kind == "quat_lock":  # at the locks of the sequences below: w = 0 and x = 0 (XYX)
+        x = inputs("quat", n, dtype, rng).astype(np.float64)
+        x[13::41, [0, 3]] = 0
+        x[14::37, [1, 2]] = 0  # y = z = 0
+        x[15::31, 0] *= 1e-12
     else:
         x = rng.standard_normal((n, 3))
         x[8::61] = 0
@@ -549,6 +563,18 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
     "quat_to_gibbs": (qn.quat_to_gibbs, ("rotation",)),
     "gibbs_to_quat": (qn.gibbs_to_quat, ("rotvec",)),
     "propagate": (qn.propagate, ("rotation", "rotvec", "angle")),
+    "ypr_to_dcm": (qn.ypr_to_dcm, ("ypr",)),
+    "dcm_to_ypr": (qn.dcm_to_ypr, ("dcm_lock",)),
+    # a few of the 24 sequences (the C test checks them all): Tait-Bryan and proper Euler,
+    # intrinsic and extrinsic
+    **{
+        f"quat_to_euler_{seq}": (_ext.quat_to_euler[seq], ("quat_lock",))
+        for seq in ("XYZ", "zyx", "XYX", "zxz", "YZX")
+    },
+    **{
+        f"euler_to_quat_{seq}": (_ext.euler_to_quat[seq], (kind,))
+        for seq, kind in (("XYZ", "ypr"), ("zyx", "ypr"), ("XYX", "proper"), ("zxz", "proper"))
+    },
 }
 
 
@@ -633,6 +659,16 @@ DEGREES: dict[str, tuple[Callable[..., Any], tuple[str, ...], tuple[int, ...], t
     "quat_to_axis_angle": (qn.quat_to_axis_angle, ("rotation",), (), (1,)),
     "rotvec_to_quat": (qn.rotvec_to_quat, ("rotvec",), (0,), ()),
     "quat_to_rotvec": (qn.quat_to_rotvec, ("rotation",), (), (0,)),
+    "ypr_to_dcm": (qn.ypr_to_dcm, ("ypr",), (0,), ()),
+    "dcm_to_ypr": (qn.dcm_to_ypr, ("dcm_lock",), (), (0,)),
+    **{
+        f"quat_to_euler_{seq}": (partial(qn.quat_to_euler, seq=seq), ("quat_lock",), (), (0,))
+        for seq in ("XYZ", "zxz")
+    },
+    **{
+        f"euler_to_quat_{seq}": (partial(qn.euler_to_quat, seq=seq), ("ypr",), (0,), ())
+        for seq in ("zyx", "XYX")
+    },
 }
 
 
@@ -670,12 +706,12 @@ def test_degrees_are_numpys_conversion(
 
 # --- the batch functions give the bits of the single-value functions ----------------------
 #
-# The binding reaches the single-value qn_quat_to_euler and qn_euler_to_quat through the
-# 24-sequence gufuncs (one element at a time), and the batch qn_quat_to_ypr_n and
-# qn_ypr_to_quat_n (vector code, on several threads) through quat_to_ypr and ypr_to_quat;
-# "ZYX" is yaw, pitch, roll, so the two must agree bit for bit, on the reference inputs and
-# on random ones of every kind. The other batch functions have no single-value gufunc: the
-# C test c/tests/attitude/test_scalar_batch.h checks them.
+# The binding reaches the batch qn_quat_to_ypr_n and qn_ypr_to_quat_n through quat_to_ypr
+# and ypr_to_quat, and the batch qn_quat_to_euler_n and qn_euler_to_quat_n (the kernels of
+# each axis triple, entered by the sequence) through the 24-sequence gufuncs; "ZYX" is yaw,
+# pitch, roll, so the two must agree bit for bit, on the reference inputs and on random
+# ones of every kind. That each batch function has the bits of its single-value function
+# is checked by the C test c/tests/attitude/test_scalar_batch.h, which calls both.
 
 REFERENCE_DATA = Path(__file__).parent / "reference" / "data"
 N_SCALAR_BATCH = 200_000

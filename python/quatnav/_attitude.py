@@ -10,7 +10,7 @@ from __future__ import annotations
 from numpy.typing import ArrayLike
 
 from . import _ext
-from ._api import Array, from_radians, gufunc, to_radians
+from ._api import Array, gufunc
 
 __all__ = [
     "axis_angle_to_quat",
@@ -330,7 +330,7 @@ def ypr_to_dcm(ypr: ArrayLike, degrees: bool = False, out: Array | None = None) 
     >>> (C @ [0.0, 0.0, 1.0]).round(12) + 0.0
     array([-1.,  0.,  0.])
     """
-    return _ext.ypr_to_dcm(to_radians(ypr, degrees), out=out)
+    return (_ext.ypr_to_dcm_degrees if degrees else _ext.ypr_to_dcm)(ypr, out=out)
 
 
 @gufunc(_ext.dcm_to_ypr)
@@ -365,7 +365,7 @@ def dcm_to_ypr(C: ArrayLike, degrees: bool = False, out: Array | None = None) ->
     >>> qn.dcm_to_ypr(qn.ypr_to_dcm([30, -20, 10], degrees=True), degrees=True).round(9)
     array([ 30., -20.,  10.])
     """
-    return from_radians(_ext.dcm_to_ypr(C, out=out), degrees)
+    return (_ext.dcm_to_ypr_degrees if degrees else _ext.dcm_to_ypr)(C, out=out)
 
 
 @gufunc(_ext.quat_rate)

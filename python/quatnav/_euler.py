@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _ext
-from ._api import from_radians, gufunc, to_radians
+from ._api import gufunc, to_radians
 
 __all__ = [
     "euler_to_quat",
@@ -114,7 +114,8 @@ def quat_to_euler(q: ArrayLike, seq: str, degrees: bool = False, out: Array | No
     >>> qn.quat_to_euler(qn.euler_to_quat([0.3, 0.0, 0.2], "ZXZ"), "ZXZ").round(12)
     array([0.5, 0. , 0. ])
     """
-    return from_radians(_for_seq(_ext.quat_to_euler, seq)(q, out=out), degrees)
+    core = _ext.quat_to_euler_degrees if degrees else _ext.quat_to_euler
+    return _for_seq(core, seq)(q, out=out)
 
 
 @gufunc(_ext.euler_to_quat["XYZ"])
@@ -165,7 +166,8 @@ def euler_to_quat(
     >>> qn.euler_to_quat([0, 0, 90], "xyz", degrees=True).round(12)
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
-    return _for_seq(_ext.euler_to_quat, seq)(to_radians(angles, degrees), out=out)
+    core = _ext.euler_to_quat_degrees if degrees else _ext.euler_to_quat
+    return _for_seq(core, seq)(angles, out=out)
 
 
 @gufunc(_ext.gimbal_locked["XYZ"], "q", "tol")

@@ -161,10 +161,12 @@ typedef int qn_boolf;
 #define NREAL_vec3 3
 #define NREAL_ypr 3
 #define NREAL_dcm 9
+#define NREAL_euler 3
 #define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
 #define PACKED_vec3 PACKED_quat
 #define PACKED_ypr PACKED_quat
+#define PACKED_euler PACKED_quat
 #define PACKED_dcm(T, st) ((st)[0] == (npy_intp)(3 * sizeof(T)) && (st)[1] == (npy_intp)sizeof(T))
 #define PACKED_real(T, st) 1 /* no core dimensions: the outer step alone decides */
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
@@ -181,6 +183,7 @@ typedef struct {
 typedef struct {
     char **args;
     const npy_intp *steps;
+    const loop_data *data; /* NULL, or the sequence and the degrees */
     unsigned degrees;
 } batch_ctx;
 
@@ -227,9 +230,9 @@ typedef struct {
     {                                                                                          \
         batch_ctx c;                                                                           \
         BEGIN_LOOP;                                                                            \
-        (void)data;                                                                            \
         c.args = args;                                                                         \
         c.steps = steps;                                                                       \
+        c.data = data;                                                                         \
         c.degrees = data != NULL ? ((const loop_data *)data)->degrees : 0;                      \
         qn_parallel_for((size_t)dims[0], NAME##_piece, &c);                                    \
         END_LOOP;                                                                              \
@@ -520,8 +523,8 @@ BATCH_1_1(ypr_to_quat, qn_ypr_to_quat_n, ypr, quat)
 BATCH_1_1(quat_to_dcm, qn_quat_to_dcm_n, quat, dcm)
 BATCH_1_1(dcm_to_quat, qn_dcm_to_quat_n, dcm, quat)
 LOOP_1_1(dcm_to_quat_nearest, qn_dcm_to_quat_nearest, dcm, quat)
-LOOP_1_1(ypr_to_dcm, qn_ypr_to_dcm, ypr, dcm)
-LOOP_1_1(dcm_to_ypr, qn_dcm_to_ypr, dcm, ypr)
+BATCH_1_1(ypr_to_dcm, qn_ypr_to_dcm_n, ypr, dcm)
+BATCH_1_1(dcm_to_ypr, qn_dcm_to_ypr_n, dcm, ypr)
 LOOP_2_1(quat_rate, qn_quat_rate, quat, vec3, quat)
 BATCH_2_1(multiply, qn_multiply_n, quat, quat, quat)
 BATCH_1_1(conjugate, qn_conjugate_n, quat, quat)
@@ -543,17 +546,18 @@ BATCH_1_1(gibbs_to_quat, qn_gibbs_to_quat_n, vec3, quat)
 
 /* The Euler-sequence functions: one gufunc per sequence, made by the same loop
  * macros. The sequence is the loop's data pointer (numpy's per-loop static
- * data), passed to the core by these adapters, which the loop body expands
- * where `data` is in scope. */
+ * data), passed to the core by these adapters, which the loop bodies expand
+ * where `data` (LOOP_*) or the batch context `c` (BATCH_*) is in scope. */
 #define SEQ (*(const qn_euler_seq *)data)
-#define quat_to_euler_seq(q) qn_quat_to_euler(q, SEQ)
-#define quat_to_euler_seqf(q) qn_quat_to_eulerf(q, SEQ)
-#define euler_to_quat_seq(a) qn_euler_to_quat(a, SEQ)
-#define euler_to_quat_seqf(a) qn_euler_to_quatf(a, SEQ)
+#define BATCH_SEQ (c->data->seq)
+#define quat_to_euler_seq_n(q, a, n) qn_quat_to_euler_n(q, BATCH_SEQ, a, n)
+#define quat_to_euler_seq_nf(q, a, n) qn_quat_to_euler_nf(q, BATCH_SEQ, a, n)
+#define euler_to_quat_seq_n(a, q, n) qn_euler_to_quat_n(a, BATCH_SEQ, q, n)
+#define euler_to_quat_seq_nf(a, q, n) qn_euler_to_quat_nf(a, BATCH_SEQ, q, n)
 #define gimbal_locked_seq(q, tol) qn_gimbal_locked(q, SEQ, tol)
 #define gimbal_locked_seqf(q, tol) qn_gimbal_lockedf(q, SEQ, tol)
-LOOP_1_1(quat_to_euler, quat_to_euler_seq, quat, euler)
-LOOP_1_1(euler_to_quat, euler_to_quat_seq, euler, quat)
+BATCH_1_1(quat_to_euler, quat_to_euler_seq_n, quat, euler)
+BATCH_1_1(euler_to_quat, euler_to_quat_seq_n, euler, quat)
 LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 
 /* float loop first: numpy picks the first loop the inputs cast to safely */
@@ -584,8 +588,8 @@ static gufunc_spec specs[] = {
     {"quat_to_dcm", LOOPS(quat_to_dcm), TYPES2, 1, 1, "(4)->(3,3)", 0},
     {"dcm_to_quat", LOOPS(dcm_to_quat), TYPES2, 1, 1, "(3,3)->(4)", 0},
     {"dcm_to_quat_nearest", LOOPS(dcm_to_quat_nearest), TYPES2, 1, 1, "(3,3)->(4)", 0},
-    {"ypr_to_dcm", LOOPS(ypr_to_dcm), TYPES2, 1, 1, "(3)->(3,3)", 0},
-    {"dcm_to_ypr", LOOPS(dcm_to_ypr), TYPES2, 1, 1, "(3,3)->(3)", 0},
+    {"ypr_to_dcm", LOOPS(ypr_to_dcm), TYPES2, 1, 1, "(3)->(3,3)", 1u << 0},
+    {"dcm_to_ypr", LOOPS(dcm_to_ypr), TYPES2, 1, 1, "(3,3)->(3)", 1u << 1},
     {"quat_rate", LOOPS(quat_rate), TYPES3, 2, 1, "(4),(3)->(4)", 0},
     {"multiply", LOOPS(multiply), TYPES3, 2, 1, "(4),(4)->(4)", 0},
     {"conjugate", LOOPS(conjugate), TYPES2, 1, 1, "(4)->(4)", 0},
@@ -615,17 +619,11 @@ static gufunc_spec specs[] = {
 /* Made once per Euler sequence; the module attribute of each name is a dict
  * from the sequence ("ZYX", "xyz", ...) to its gufunc. */
 static gufunc_spec seq_specs[] = {
-    {"quat_to_euler", LOOPS(quat_to_euler), TYPES2, 1, 1, "(4)->(3)", 0},
-    {"euler_to_quat", LOOPS(euler_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    {"quat_to_euler", LOOPS(quat_to_euler), TYPES2, 1, 1, "(4)->(3)", 1u << 1},
+    {"euler_to_quat", LOOPS(euler_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
     {"gimbal_locked", LOOPS(gimbal_locked),
      {NPY_FLOAT, NPY_FLOAT, NPY_BOOL, NPY_DOUBLE, NPY_DOUBLE, NPY_BOOL}, 2, 1, "(4),()->()", 0},
 };
-
-/* the 24 sequences, filled in by add_seq_gufuncs: numpy keeps the pointers to
- * the loop data and to the names */
-static qn_euler_seq seqs[24];
-static void *seq_data[24][2];
-static char seq_names[24][sizeof seq_specs / sizeof seq_specs[0]][32];
 
 static void *no_data[2] = {NULL, NULL};
 /* the data of the "_degrees" twins, by spec */
@@ -639,46 +637,68 @@ static PyObject *make_gufunc(gufunc_spec *s, void **data, const char *name)
         "quatnav core gufunc; see the function of the same name in quatnav.", 0, s->signature);
 }
 
-/* One dict per name of seq_specs, {sequence: gufunc}, for the 12 intrinsic
- * ("ZYX") and 12 extrinsic ("xyz") sequences, each parsed by the core. */
+/* The gufuncs of the 24 sequences, filled in by add_seq_gufuncs, in radians and, for
+ * the specs with angles, in degrees: numpy keeps the pointers to the loop data and to
+ * the names. */
+#define N_SEQ_SPECS (sizeof seq_specs / sizeof seq_specs[0])
+static loop_data seq_loops[24][N_SEQ_SPECS][2];
+static void *seq_data[24][N_SEQ_SPECS][2][2];
+static char seq_names[24][N_SEQ_SPECS][2][40];
+
+/* One dict per name of seq_specs, {sequence: gufunc}, for the 12 intrinsic ("ZYX") and
+ * 12 extrinsic ("xyz") sequences, each parsed by the core; and "<name>_degrees" for the
+ * specs with angles. */
 static int add_seq_gufuncs(PyObject *m)
 {
-    PyObject *dicts[sizeof seq_specs / sizeof seq_specs[0]];
-    size_t f, nf = sizeof seq_specs / sizeof seq_specs[0];
-    int n = 0, ext, i, j, k, ok = 1;
-    for (f = 0; f < nf; f++)
-        dicts[f] = PyDict_New();
+    PyObject *dicts[N_SEQ_SPECS][2];
+    size_t f;
+    int n = 0, ext, i, j, k, deg, ok = 1;
+    for (f = 0; f < N_SEQ_SPECS; f++)
+        for (deg = 0; deg < 2; deg++)
+            dicts[f][deg] = deg && !seq_specs[f].angles ? NULL : PyDict_New();
     for (ext = 0; ext < 2; ext++)
         for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++)
                 for (k = 0; k < 3; k++) {
                     char seq[4];
+                    qn_euler_seq parsed;
                     if (j == i || k == j)
                         continue;
                     seq[0] = (char)((ext ? 'x' : 'X') + i);
                     seq[1] = (char)((ext ? 'x' : 'X') + j);
                     seq[2] = (char)((ext ? 'x' : 'X') + k);
                     seq[3] = '\0';
-                    ok = ok && qn_euler_seq_parse(seq, &seqs[n]);
-                    seq_data[n][0] = seq_data[n][1] = &seqs[n];
-                    for (f = 0; f < nf && ok; f++) {
-                        PyObject *u;
-                        char *name = seq_names[n][f];
-                        PyOS_snprintf(name, sizeof seq_names[n][f], "%s_%s", seq_specs[f].name,
-                                      seq);
-                        u = make_gufunc(&seq_specs[f], seq_data[n], name);
-                        ok = dicts[f] != NULL && u != NULL &&
-                             PyDict_SetItemString(dicts[f], seq, u) == 0;
-                        Py_XDECREF(u);
-                    }
+                    ok = ok && qn_euler_seq_parse(seq, &parsed);
+                    for (f = 0; f < N_SEQ_SPECS && ok; f++)
+                        for (deg = 0; deg < 2 && ok; deg++) {
+                            loop_data *d = &seq_loops[n][f][deg];
+                            char *name = seq_names[n][f][deg];
+                            PyObject *u;
+                            if (dicts[f][deg] == NULL && deg)
+                                continue;
+                            d->seq = parsed;
+                            d->degrees = deg ? seq_specs[f].angles : 0;
+                            seq_data[n][f][deg][0] = seq_data[n][f][deg][1] = d;
+                            PyOS_snprintf(name, sizeof seq_names[n][f][deg],
+                                          deg ? "%s_degrees_%s" : "%s_%s", seq_specs[f].name, seq);
+                            u = make_gufunc(&seq_specs[f], seq_data[n][f][deg], name);
+                            ok = dicts[f][deg] != NULL && u != NULL &&
+                                 PyDict_SetItemString(dicts[f][deg], seq, u) == 0;
+                            Py_XDECREF(u);
+                        }
                     n++;
                 }
-    for (f = 0; f < nf; f++) {
-        if (ok && PyModule_AddObject(m, seq_specs[f].name, dicts[f]) == 0)
-            continue;
-        ok = 0;
-        Py_XDECREF(dicts[f]);
-    }
+    for (f = 0; f < N_SEQ_SPECS; f++)
+        for (deg = 0; deg < 2; deg++) {
+            char name[40];
+            if (dicts[f][deg] == NULL && deg)
+                continue;
+            PyOS_snprintf(name, sizeof name, deg ? "%s_degrees" : "%s", seq_specs[f].name);
+            if (ok && PyModule_AddObject(m, name, dicts[f][deg]) == 0)
+                continue;
+            ok = 0;
+            Py_XDECREF(dicts[f][deg]);
+        }
     if (!ok && !PyErr_Occurred())
         PyErr_SetString(PyExc_RuntimeError, "quatnav: Euler sequence gufuncs not made");
     return ok ? 0 : -1;
