@@ -497,6 +497,14 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
     elif kind == "dcm":
         x = qn.quat_to_dcm(inputs("quat", n, np.float64, rng))
         x[5::73, 1] *= -1  # a reflection: invalid
+    elif kind == "fraction":  # slerp's t, propagate's dt
+        x = rng.uniform(-0.5, 1.5, n)
+        x[::7] = 0
+        x[1::7] = 1
+        x[2::11] = 0.5
+        x[3::101] = np.nan
+        x[4::103] = np.inf
+        x[5::107] = 1e30
     elif kind == "ypr":
         x = rng.uniform(-4, 4, (n, 3))
         x[6::71, 0] = 1e7  # beyond the vector argument reduction
@@ -517,6 +525,15 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
     "to_ref": (qn.to_ref, ("quat", "vec")),
     "normalize": (qn.normalize, ("quat",)),
     "conjugate": (qn.conjugate, ("quat",)),
+    "normalize_canonical": (lambda q, **kw: qn.normalize(q, canonical=True, **kw), ("quat",)),
+    "quat_rate": (qn.quat_rate, ("quat", "vec")),
+    "body_rate": (qn.body_rate, ("quat", "quat")),
+    "propagate_rk4": (
+        lambda q, w, dt, **kw: qn.propagate(q, w, dt, method="rk4", **kw),
+        ("quat", "vec", "fraction"),
+    ),
+    "angle_between": (qn.angle_between, ("quat", "quat")),
+    "slerp": (qn.slerp, ("quat", "quat", "fraction")),
 }
 
 
@@ -553,7 +570,7 @@ def test_layouts_give_the_same_bits(
     assert not strided[0].flags.c_contiguous
     assert_bitwise(func(*strided), packed)
     assert_bitwise(func(*(a[::-1] for a in args))[::-1], packed)
-    out = np.empty((packed.shape[0], *packed.shape[1:-1], 2 * packed.shape[-1]), dtype)[..., ::2]
+    out = np.empty((*packed.shape[:-1], 2 * packed.shape[-1]), dtype)[..., ::2]
     func(*args, out=out)
     assert_bitwise(np.ascontiguousarray(out), packed)
     first = [a[:1] for a in args]

@@ -276,10 +276,11 @@ qn_quatf qn_align_resultf(const qn_align_accf *acc);
 /* ---- batches ---------------------------------------------------------------- */
 
 /* The conversions and operations over contiguous arrays of n values:
- * out[i] = f(in[i]) (and f(p[i], q[i])), each element the function of its own
- * input alone, whatever n and wherever it sits in the array. Invalid elements
- * give NaN as in the single-value functions. An output may be the very array
- * of an input of the same type (in place); other overlap is not allowed.
+ * out[i] = f(in[i]) (and f(p[i], q[i]), f(p[i], q[i], t[i])), each element the
+ * function of its own input alone, whatever n and wherever it sits in the
+ * array. Invalid elements give NaN as in the single-value functions. An output
+ * may be the very array of an input of the same type (in place); other overlap
+ * is not allowed.
  *
  * On x86-64 with GCC or Clang they run AVX-512 or AVX2+FMA vector code when the
  * CPU has it (checked at each call), on AArch64 NEON, elsewhere the single-value
@@ -307,6 +308,20 @@ void qn_to_body_n(const qn_quat *q, const qn_vec3 *v_ref, qn_vec3 *v_body, size_
 void qn_to_body_nf(const qn_quatf *q, const qn_vec3f *v_ref, qn_vec3f *v_body, size_t n);
 void qn_to_ref_n(const qn_quat *q, const qn_vec3 *v_body, qn_vec3 *v_ref, size_t n);
 void qn_to_ref_nf(const qn_quatf *q, const qn_vec3f *v_body, qn_vec3f *v_ref, size_t n);
+void qn_normalize_canonical_n(const qn_quat *q, qn_quat *out, size_t n);
+void qn_normalize_canonical_nf(const qn_quatf *q, qn_quatf *out, size_t n);
+void qn_quat_rate_n(const qn_quat *q, const qn_vec3 *omega_body, qn_quat *qdot, size_t n);
+void qn_quat_rate_nf(const qn_quatf *q, const qn_vec3f *omega_body, qn_quatf *qdot, size_t n);
+void qn_body_rate_n(const qn_quat *q, const qn_quat *qdot, qn_vec3 *omega_body, size_t n);
+void qn_body_rate_nf(const qn_quatf *q, const qn_quatf *qdot, qn_vec3f *omega_body, size_t n);
+void qn_angle_between_n(const qn_quat *p, const qn_quat *q, double *angle, size_t n);
+void qn_angle_between_nf(const qn_quatf *p, const qn_quatf *q, float *angle, size_t n);
+void qn_slerp_n(const qn_quat *p, const qn_quat *q, const double *t, qn_quat *out, size_t n);
+void qn_slerp_nf(const qn_quatf *p, const qn_quatf *q, const float *t, qn_quatf *out, size_t n);
+void qn_propagate_rk4_n(const qn_quat *q, const qn_vec3 *omega_body, const double *dt,
+                        qn_quat *out, size_t n);
+void qn_propagate_rk4_nf(const qn_quatf *q, const qn_vec3f *omega_body, const float *dt,
+                         qn_quatf *out, size_t n);
 
 /* Which code the batch functions run in this process: "avx512", "avx2+fma", "neon" or
  * "scalar". */

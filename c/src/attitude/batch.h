@@ -56,6 +56,14 @@
         for (i = 0; i < n; i++)                                                                \
             out[i] = QN_S(qn_##NAME)(a[i], b[i]);                                              \
     }
+#define QN_BATCH3(NAME, A_T, B_T, C_T, OUT_T)                                                 \
+    void QN_S(qn_##NAME##_n)(const A_T *a, const B_T *b, const C_T *c, OUT_T *out, size_t n)   \
+    {                                                                                          \
+        size_t i;                                                                              \
+        QN_BATCH_RUN(NAME##_n, (QN_IN(a), QN_IN(b), QN_IN(c), QN_OUT(out), n))                 \
+        for (i = 0; i < n; i++)                                                                \
+            out[i] = QN_S(qn_##NAME)(a[i], b[i], c[i]);                                        \
+    }
 
 QN_BATCH1(quat_to_ypr, QN_QUAT, QN_YPR)
 QN_BATCH1(ypr_to_quat, QN_YPR, QN_QUAT)
@@ -66,9 +74,16 @@ QN_BATCH1(conjugate, QN_QUAT, QN_QUAT)
 QN_BATCH2(multiply, QN_QUAT, QN_QUAT, QN_QUAT)
 QN_BATCH2(to_body, QN_QUAT, QN_VEC3, QN_VEC3)
 QN_BATCH2(to_ref, QN_QUAT, QN_VEC3, QN_VEC3)
+QN_BATCH1(normalize_canonical, QN_QUAT, QN_QUAT)
+QN_BATCH2(quat_rate, QN_QUAT, QN_VEC3, QN_QUAT)
+QN_BATCH2(body_rate, QN_QUAT, QN_QUAT, QN_VEC3)
+QN_BATCH2(angle_between, QN_QUAT, QN_QUAT, QN_REAL)
+QN_BATCH3(slerp, QN_QUAT, QN_QUAT, QN_REAL, QN_QUAT)
+QN_BATCH3(propagate_rk4, QN_QUAT, QN_VEC3, QN_REAL, QN_QUAT)
 
 #undef QN_BATCH_RUN
 #undef QN_IN
 #undef QN_OUT
 #undef QN_BATCH1
 #undef QN_BATCH2
+#undef QN_BATCH3

@@ -34,6 +34,9 @@
 #undef QN_V_TAIL4
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
+#undef QN_V_DRIVER3
+#undef QN_V_ZERO4
+#undef QN_V_FINITE
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V

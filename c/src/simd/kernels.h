@@ -348,3 +348,27 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
 QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
 QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
 QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
+
+/* three inputs of 4, NI and 1 reals (the last a scalar: a time, a fraction), an output of
+ * NO reals per element */
+#define QN_V_DRIVER3(NAME, BLOCK, NI_, NO_)                                                   \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, const QN_REAL *c,            \
+                              QN_REAL *out, size_t n)                                          \
+    {                                                                                          \
+        enum { NI = NI_, NO = NO_ };                                                           \
+        QN_REAL ta[QN_W * 4], tb[QN_W * NI], tc[QN_W], tout[QN_W * NO];                        \
+        size_t i, k;                                                                           \
+        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
+            BLOCK(a + i * 4, b + i * NI, c + i, out + i * NO);                                 \
+        if (i < n) {                                                                           \
+            for (k = 0; k < QN_W; k++) {                                                       \
+                QN_V_TAIL(b, tb, i, n, k);                                                     \
+                QN_V_TAIL4(a, ta, i, n, k);                                                    \
+                QN_V_TAIL_N(c, tc, i, n, k, 1);                                                \
+            }                                                                                  \
+            BLOCK(ta, tb, tc, tout);                                                           \
+            QN_V(copy_out)(out + i * NO, tout, (n - i) * NO);                                  \
+        }                                                                                      \
+    }
+
+#include "kernels_motion.h"

@@ -21,6 +21,7 @@ typedef struct {
     SB_YPR a[SB_CHUNK];
     SB_DCM C[SB_CHUNK];
     SB_VEC3 v[SB_CHUNK];
+    QN_REAL t[SB_CHUNK]; /* slerp's fraction, propagate_rk4's step */
 } QN_S(sb_inputs);
 
 /* the first differences found, per function */
@@ -31,18 +32,48 @@ static const char *const QN_S(sb_names)[] = {
 static long QN_S(sb_mismatch)[SB_FUNCTIONS];
 
 #define SB_COMPARE(K, T, batch, single, n)                                                    \
+    SB_COMPARE_IN(QN_S(sb_names), QN_S(sb_mismatch), K, T, batch, single, n)
+#define SB_COMPARE_IN(NAMES, MISMATCH, K, T, batch, single, n)                                \
     do {                                                                                       \
         static T got_[SB_CHUNK];                                                               \
         size_t i_;                                                                             \
         batch;                                                                                 \
         for (i_ = 0; i_ < (n); i_++) {                                                         \
             T one_ = single;                                                                   \
-            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && QN_S(sb_mismatch)[K]++ < 3)     \
+            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && MISMATCH[K]++ < 3)              \
                 fprintf(stderr, "  %s (%s) element %lu: batch and single value differ\n",      \
-                        QN_S(sb_names)[K], sizeof(QN_REAL) == 8 ? "double" : "float",              \
+                        NAMES[K], sizeof(QN_REAL) == 8 ? "double" : "float",                   \
                         (unsigned long)i_);                                                    \
         }                                                                                      \
     } while (0)
+
+/* ---- motion: rates, RK4, distance, slerp, canonical form ------------------ */
+
+static const char *const QN_S(sb_motion_names)[] = {"quat_rate_n",     "body_rate_n",
+                                                    "propagate_rk4_n", "angle_between_n",
+                                                    "slerp_n",         "normalize_canonical_n"};
+#define SB_MOTION ((int)(sizeof QN_S(sb_motion_names) / sizeof QN_S(sb_motion_names)[0]))
+static long QN_S(sb_motion_mismatch)[SB_MOTION];
+#define SB_MOTION_COMPARE(K, T, batch, single, n)                                             \
+    SB_COMPARE_IN(QN_S(sb_motion_names), QN_S(sb_motion_mismatch), K, T, batch, single, n)
+
+/* p as the rate of q (qdot), q's partner of angle_between and slerp, v as the rate, t as
+ * the fraction and the step */
+static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n)
+{
+    SB_MOTION_COMPARE(0, SB_QUAT, QN_S(qn_quat_rate_n)(in->q, in->v, got_, n),
+                      QN_S(qn_quat_rate)(in->q[i_], in->v[i_]), n);
+    SB_MOTION_COMPARE(1, SB_VEC3, QN_S(qn_body_rate_n)(in->q, in->p, got_, n),
+                      QN_S(qn_body_rate)(in->q[i_], in->p[i_]), n);
+    SB_MOTION_COMPARE(2, SB_QUAT, QN_S(qn_propagate_rk4_n)(in->q, in->v, in->t, got_, n),
+                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(3, QN_REAL, QN_S(qn_angle_between_n)(in->p, in->q, got_, n),
+                      QN_S(qn_angle_between)(in->p[i_], in->q[i_]), n);
+    SB_MOTION_COMPARE(4, SB_QUAT, QN_S(qn_slerp_n)(in->p, in->q, in->t, got_, n),
+                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(5, SB_QUAT, QN_S(qn_normalize_canonical_n)(in->q, got_, n),
+                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
+}
 
 /* all the batch functions over the first n inputs of in */
 static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
@@ -63,6 +94,7 @@ static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
                QN_S(qn_to_ref)(in->q[i_], in->v[i_]), n);
     SB_COMPARE(7, SB_QUAT, QN_S(qn_normalize_n)(in->q, got_, n), QN_S(qn_normalize)(in->q[i_]), n);
     SB_COMPARE(8, SB_QUAT, QN_S(qn_conjugate_n)(in->q, got_, n), QN_S(qn_conjugate)(in->q[i_]), n);
+    QN_S(sb_motion_run)(in, n);
 }
 
 /* ---- random inputs ---------------------------------------------------------- */
@@ -146,6 +178,51 @@ static QN_REAL QN_S(sb_angle)(void)
     }
 }
 
+/* the pairs and fractions of motion: p the same attitude as q (equal, opposite, scaled,
+ * an ulp or a tiny rotation away), t at the ends, the middle, outside [0, 1], huge, tiny,
+ * not finite; huge rates */
+static void QN_S(sb_motion_random)(QN_S(sb_inputs) * in, size_t i)
+{
+    static const double ts[] = {0, 1, 0.5, -0.0, 2, -1, 1e10, 1e-30, NAN, INFINITY, -INFINITY};
+    SB_QUAT *p = &in->p[i], q = in->q[i];
+    QN_REAL s;
+    /* (of a finite q only: multiply_n, given NaNs of both signs in one element, may keep
+     * either, as the single-value function's compiled operand order may) */
+    unsigned kind = isfinite(q.x) && isfinite(q.y) && isfinite(q.z) && isfinite(q.w)
+                        ? QN_S(sb_pick)(12)
+                        : 12;
+    switch (kind) {
+    case 0:
+        *p = q;
+        break;
+    case 1:
+        p->x = -q.x, p->y = -q.y, p->z = -q.z, p->w = -q.w;
+        break;
+    case 2:
+        s = QN_S(sb_scale)();
+        p->x = q.x * s, p->y = q.y * s, p->z = q.z * s, p->w = q.w * s;
+        break;
+    case 3:
+        *p = q;
+        p->w = QN_M(nextafter)(q.w, 2);
+        break;
+    case 4: /* a rotation of 1e-3 .. 1e-13 rad */
+        s = (QN_REAL)ldexp(1.0, -10 - (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 34 : 14));
+        p->x = s * (QN_REAL)QN_S(sb_uniform)(), p->y = s * (QN_REAL)QN_S(sb_uniform)();
+        p->z = s * (QN_REAL)QN_S(sb_uniform)(), p->w = 1;
+        *p = QN_S(qn_multiply)(*p, q);
+        break;
+    default:
+        break;
+    }
+    in->t[i] = QN_S(sb_pick)(2) ? (QN_REAL)ts[QN_S(sb_pick)(sizeof ts / sizeof ts[0])]
+                                : (QN_REAL)(QN_S(sb_uniform)() + 0.5);
+    if (QN_S(sb_pick)(16) == 0) { /* huge rates */
+        s = (QN_REAL)ldexp(1.0, (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 1000 : 120));
+        in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
+    }
+}
+
 static void QN_S(sb_random)(QN_S(sb_inputs) * in)
 {
     size_t i;
@@ -167,6 +244,7 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
             QN_REAL s = QN_S(sb_pick)(16) ? QN_S(sb_scale)() : 0;
             in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
         }
+        QN_S(sb_motion_random)(in, i);
     }
 }
 
@@ -194,6 +272,7 @@ static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
         in->p[i] = in->q[nq - 1 - i];
         in->v[i].x = in->a[na - 1 - i].yaw, in->v[i].y = in->a[na - 1 - i].pitch;
         in->v[i].z = in->a[na - 1 - i].roll;
+        in->t[i] = in->a[i].yaw / 4;
     }
     QN_S(sb_run)(in, n);
 }
@@ -211,11 +290,15 @@ static void QN_S(test_scalar_batch)(const char *dir)
     }
     for (k = 0; k < SB_FUNCTIONS; k++)
         same &= QN_S(sb_mismatch)[k] == 0;
+    for (k = 0; k < SB_MOTION; k++)
+        same &= QN_S(sb_motion_mismatch)[k] == 0;
     printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
            same ? "the same bits" : "DIFFERENT", SB_RANDOM);
     for (k = 0; k < SB_FUNCTIONS; k++)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
+    for (k = 0; k < SB_MOTION; k++)
+        CHECK(QN_S(sb_motion_mismatch)[k] == 0, QN_S(sb_motion_names)[k]);
 }
 
 #undef SB_QUAT
@@ -226,3 +309,6 @@ static void QN_S(test_scalar_batch)(const char *dir)
 #undef SB_FUNCTIONS
 #undef SB_RANDOM
 #undef SB_COMPARE
+#undef SB_COMPARE_IN
+#undef SB_MOTION
+#undef SB_MOTION_COMPARE

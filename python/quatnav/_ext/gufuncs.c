@@ -175,10 +175,12 @@ typedef int qn_boolf;
 #define NREAL_vec3 3
 #define NREAL_ypr 3
 #define NREAL_dcm 9
+#define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
 #define PACKED_vec3 PACKED_quat
 #define PACKED_ypr PACKED_quat
 #define PACKED_dcm(T, st) ((st)[0] == (npy_intp)(3 * sizeof(T)) && (st)[1] == (npy_intp)sizeof(T))
+#define PACKED_real(T, st) ((void)(st), 1)
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
 #define BATCH_BUF 256
 
@@ -262,6 +264,37 @@ typedef struct {
             qn_##OUT##S *p2 = packed[2] ? (qn_##OUT##S *)(void *)BATCH_AT(2) : b2;            \
             FN(p0, p1, p2, (size_t)m);                                                         \
             BATCH_OUT(OUT, T, 2, b2);                                                          \
+        }                                                                                      \
+    }                                                                                          \
+    BATCH_LOOP(NAME)
+
+/* three inputs -> one output, FN(const in0 *, const in1 *, const in2 *, out *, n) */
+#define BATCH_3_1(NAME, FN, IN0, IN1, IN2, OUT)                                                \
+    BATCH_3_1_T(NAME##_d, FN, , double, IN0, IN1, IN2, OUT)                                    \
+    BATCH_3_1_T(NAME##_f, FN##f, f, float, IN0, IN1, IN2, OUT)
+#define BATCH_3_1_T(NAME, FN, S, T, IN0, IN1, IN2, OUT)                                        \
+    static void NAME##_piece(void *ctx, size_t begin, size_t end)                              \
+    {                                                                                          \
+        const batch_ctx *c = ctx;                                                              \
+        const npy_intp *st = c->steps, *core0 = st + 4, *core1 = core0 + NCORE_##IN0;          \
+        const npy_intp *core2 = core1 + NCORE_##IN1, *core3 = core2 + NCORE_##IN2;             \
+        const int packed[4] = {IS_PACKED(IN0, T, st[0], core0), IS_PACKED(IN1, T, st[1], core1), \
+                               IS_PACKED(IN2, T, st[2], core2), IS_PACKED(OUT, T, st[3], core3)}; \
+        const npy_intp n = (npy_intp)(end - begin);                                            \
+        const npy_intp run = packed[0] && packed[1] && packed[2] && packed[3] ? n : BATCH_BUF; \
+        qn_##IN0##S b0[BATCH_BUF];                                                             \
+        qn_##IN1##S b1[BATCH_BUF];                                                             \
+        qn_##IN2##S b2[BATCH_BUF];                                                             \
+        qn_##OUT##S b3[BATCH_BUF];                                                             \
+        npy_intp j, k, m;                                                                      \
+        for (j = 0; j < n; j += m) {                                                           \
+            m = n - j < run ? n - j : run;                                                     \
+            BATCH_IN(IN0, S, T, 0, b0);                                                        \
+            BATCH_IN(IN1, S, T, 1, b1);                                                        \
+            BATCH_IN(IN2, S, T, 2, b2);                                                        \
+            qn_##OUT##S *p3 = packed[3] ? (qn_##OUT##S *)(void *)BATCH_AT(3) : b3;            \
+            FN(p0, p1, p2, p3, (size_t)m);                                                     \
+            BATCH_OUT(OUT, T, 3, b3);                                                          \
         }                                                                                      \
     }                                                                                          \
     BATCH_LOOP(NAME)
@@ -425,20 +458,20 @@ BATCH_1_1(dcm_to_quat, qn_dcm_to_quat_n, dcm, quat)
 LOOP_1_1(dcm_to_quat_nearest, qn_dcm_to_quat_nearest, dcm, quat)
 LOOP_1_1(ypr_to_dcm, qn_ypr_to_dcm, ypr, dcm)
 LOOP_1_1(dcm_to_ypr, qn_dcm_to_ypr, dcm, ypr)
-LOOP_2_1(quat_rate, qn_quat_rate, quat, vec3, quat)
+BATCH_2_1(quat_rate, qn_quat_rate_n, quat, vec3, quat)
 BATCH_2_1(multiply, qn_multiply_n, quat, quat, quat)
 BATCH_1_1(conjugate, qn_conjugate_n, quat, quat)
 BATCH_1_1(normalize, qn_normalize_n, quat, quat)
-LOOP_1_1(normalize_canonical, qn_normalize_canonical, quat, quat)
+BATCH_1_1(normalize_canonical, qn_normalize_canonical_n, quat, quat)
 BATCH_2_1(to_body, qn_to_body_n, quat, vec3, vec3)
 BATCH_2_1(to_ref, qn_to_ref_n, quat, vec3, vec3)
 LOOP_1_1(rotvec_to_quat, qn_rotvec_to_quat, vec3, quat)
 LOOP_1_1(quat_to_rotvec, qn_quat_to_rotvec, quat, vec3)
-LOOP_2_1(angle_between, qn_angle_between, quat, quat, real)
-LOOP_3_1(slerp, qn_slerp, quat, quat, real, quat)
-LOOP_2_1(body_rate, qn_body_rate, quat, quat, vec3)
+BATCH_2_1(angle_between, qn_angle_between_n, quat, quat, real)
+BATCH_3_1(slerp, qn_slerp_n, quat, quat, real, quat)
+BATCH_2_1(body_rate, qn_body_rate_n, quat, quat, vec3)
 LOOP_3_1(propagate, qn_propagate, quat, vec3, real, quat)
-LOOP_3_1(propagate_rk4, qn_propagate_rk4, quat, vec3, real, quat)
+BATCH_3_1(propagate_rk4, qn_propagate_rk4_n, quat, vec3, real, quat)
 LOOP_1_1(quat_to_mrp, qn_quat_to_mrp, quat, vec3)
 LOOP_1_1(mrp_to_quat, qn_mrp_to_quat, vec3, quat)
 LOOP_1_1(quat_to_gibbs, qn_quat_to_gibbs, quat, vec3)
