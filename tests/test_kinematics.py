@@ -511,6 +511,45 @@ def test_resample_outside_is_nan(rng: np.random.Generator) -> None:
     assert np.all(np.isfinite(got[[1, 2, 3]]))
 
 
+def slerp_of_searched_pairs(q: np.ndarray, t_new: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """resample spelled out in numpy: the interval by searchsorted, the fraction in
+    float64, the gathered pairs slerped (NaN fractions outside the series)."""
+    i = np.clip(np.searchsorted(t, t_new, side="right") - 1, 0, t.size - 2)
+    frac = (t_new - t[i]) / (t[i + 1] - t[i])
+    frac = np.where((t_new >= t[0]) & (t_new <= t[-1]), frac, np.nan)
+    return qn.slerp(q[i], q[i + 1], frac.astype(q.dtype))
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_resample_is_slerp_of_searched_pairs_bit_for_bit(
+    rng: np.random.Generator, dtype: type, threads: Callable[[int], None]
+) -> None:
+    """Sorted, unsorted, faster and slower than the samples, at the samples, outside."""
+    n = 5000
+    t, q = random_walk(rng, n)
+    q = (q * rng.uniform(0.5, 2.0, (n, 1))).astype(dtype)
+    t_new = np.concatenate(
+        [
+            np.sort(rng.uniform(t[0], t[-1], 3 * n)),
+            rng.uniform(t[0] - 1, t[-1] + 1, n),
+            t,
+            np.sort(rng.uniform(t[0], t[-1], n // 7)),
+            [t[0], t[-1], np.nan, np.inf, -np.inf],
+        ]
+    )
+    expected = slerp_of_searched_pairs(q, t_new, t)
+    for k in (1, 3):
+        threads(k)
+        got = qn.resample(q, t_new, t=t)
+        assert got.dtype == dtype
+        assert got.tobytes() == expected.tobytes()
+    out = np.empty((t_new.size, 8), dtype)[:, ::2]
+    assert qn.resample(np.repeat(q, 2, axis=0)[::2], t_new, t=t, out=out) is out
+    assert np.ascontiguousarray(out).tobytes() == expected.tobytes()
+    one = qn.resample(q, t_new[7], t=t)
+    assert one.shape == (4,) and one.tobytes() == expected[7].tobytes()
+
+
 @pytest.mark.parametrize(
     "t",
     [np.array([0.0, 1.0, 1.0, 2.0]), np.array([0.0, 2.0, 1.0, 3.0])],

@@ -361,6 +361,18 @@ void qn_integrate_rk4(qn_quat q0, const qn_vec3 *omega_body, const double *t, si
 void qn_integrate_rk4f(qn_quatf q0, const qn_vec3f *omega_body, const double *t, size_t n,
                        qn_quatf *q_out);
 
+/* An attitude series q[0..n-1] at times t[0..n-1] (seconds, strictly increasing,
+ * n >= 2; double also in the float version) at the times t_new[0..m-1], in any
+ * order: out[k] = qn_slerp(q[i], q[i + 1], f) for the last i <= n - 2 with
+ * t[i] <= t_new[k], f = (t_new[k] - t[i]) / (t[i + 1] - t[i]) (in double, then
+ * rounded to the precision), so that out[k] is +-q[i]/|q[i]| at t_new[k] = t[i].
+ * NaN for times outside [t[0], t[n - 1]] and when n < 2. Each search starts
+ * from the answer for t_new[k - 1]: sorted times cost O(1) each. */
+void qn_resample(const qn_quat *q, const double *t, size_t n, const double *t_new, size_t m,
+                 qn_quat *out);
+void qn_resamplef(const qn_quatf *q, const double *t, size_t n, const double *t_new, size_t m,
+                  qn_quatf *out);
+
 /* Angle increments dtheta[0..n-1] (rad, body axes: the integral of the body
  * rate over each sample interval, as VectorNav's DeltaTheta output after
  * conversion from degrees) into the attitude after each increment:

@@ -308,7 +308,9 @@ def resample(
     if times.ndim != 1:
         raise ValueError(f"t has shape {times.shape}; expected ({quats.shape[0]},)")
     new = np.asarray(t_new, dtype=np.float64)
-    i = np.clip(np.searchsorted(times, new, side="right") - 1, 0, times.size - 2)
-    frac = (new - times[i]) / (times[i + 1] - times[i])
-    frac = np.where((new >= times[0]) & (new <= times[-1]), frac, np.nan)
-    return _ext.slerp(quats[i], quats[i + 1], frac.astype(quats.dtype, copy=False), out=out)
+    # the core searches each time from the last one's interval and slerps the pairs in
+    # vector code: no index, fraction or gathered copy of the series in memory
+    if new.ndim == 0:  # one time: the gufunc's (m) wants an axis
+        one = _ext.resample(quats, times, new[None], out=None if out is None else out[None])
+        return one[0] if out is None else out
+    return _ext.resample(quats, times, new, out=out)

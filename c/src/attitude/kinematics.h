@@ -114,6 +114,56 @@ void QN_S(qn_integrate_rk4)(QN_QUAT q0, const QN_VEC3 *omega_body, const double 
     }
 }
 
+/* The last i <= n - 2 with t[i] <= x, for t[0] <= x, searched from i (the answer for the
+ * previous time): a few steps forward, which is all that sorted times at about the rate of
+ * the samples need, then by bisection. */
+static size_t QN_S(interval)(const double *t, size_t n, size_t i, double x)
+{
+    size_t lo = x < t[i] ? 0 : i, hi = x < t[i] ? i : n - 2, steps = 0;
+    /* t[lo] <= x, the answer in [lo, hi] */
+    while (lo < hi && steps++ < 4) {
+        if (t[lo + 1] > x)
+            return lo;
+        lo++;
+    }
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo + 1) / 2;
+        if (t[mid] <= x)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
+void QN_S(qn_resample)(const QN_QUAT *q, const double *t, size_t n, const double *t_new,
+                       size_t m, QN_QUAT *out)
+{
+    enum { CHUNK = 256 }; /* the pairs gathered for one call of the batch slerp */
+    QN_QUAT a[CHUNK], b[CHUNK];
+    QN_REAL f[CHUNK];
+    size_t k, j, c, i = 0;
+    if (n < 2) {
+        for (k = 0; k < m; k++)
+            out[k] = QN_S(nan_quat);
+        return;
+    }
+    for (k = 0; k < m; k += c) {
+        c = m - k < CHUNK ? m - k : CHUNK;
+        for (j = 0; j < c; j++) {
+            double x = t_new[k + j], frac = NAN;
+            if (x >= t[0] && x <= t[n - 1]) {
+                i = QN_S(interval)(t, n, i, x);
+                frac = (x - t[i]) / (t[i + 1] - t[i]);
+            }
+            a[j] = q[i];
+            b[j] = q[i + 1];
+            f[j] = (QN_REAL)frac; /* NaN: slerp's NaN */
+        }
+        QN_S(qn_slerp_n)(a, b, f, out + k, c);
+    }
+}
+
 /*
  * Angle increments to attitudes. An increment is the integral of the body rate
  * over a sample interval; taken as a rotation vector it misses the rotation of

@@ -47,33 +47,7 @@ static long QN_S(sb_mismatch)[SB_FUNCTIONS];
         }                                                                                      \
     } while (0)
 
-/* ---- motion: rates, RK4, distance, slerp, canonical form ------------------ */
-
-static const char *const QN_S(sb_motion_names)[] = {"quat_rate_n",     "body_rate_n",
-                                                    "propagate_rk4_n", "angle_between_n",
-                                                    "slerp_n",         "normalize_canonical_n"};
-#define SB_MOTION ((int)(sizeof QN_S(sb_motion_names) / sizeof QN_S(sb_motion_names)[0]))
-static long QN_S(sb_motion_mismatch)[SB_MOTION];
-#define SB_MOTION_COMPARE(K, T, batch, single, n)                                             \
-    SB_COMPARE_IN(QN_S(sb_motion_names), QN_S(sb_motion_mismatch), K, T, batch, single, n)
-
-/* p as the rate of q (qdot), q's partner of angle_between and slerp, v as the rate, t as
- * the fraction and the step */
-static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n)
-{
-    SB_MOTION_COMPARE(0, SB_QUAT, QN_S(qn_quat_rate_n)(in->q, in->v, got_, n),
-                      QN_S(qn_quat_rate)(in->q[i_], in->v[i_]), n);
-    SB_MOTION_COMPARE(1, SB_VEC3, QN_S(qn_body_rate_n)(in->q, in->p, got_, n),
-                      QN_S(qn_body_rate)(in->q[i_], in->p[i_]), n);
-    SB_MOTION_COMPARE(2, SB_QUAT, QN_S(qn_propagate_rk4_n)(in->q, in->v, in->t, got_, n),
-                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->t[i_]), n);
-    SB_MOTION_COMPARE(3, QN_REAL, QN_S(qn_angle_between_n)(in->p, in->q, got_, n),
-                      QN_S(qn_angle_between)(in->p[i_], in->q[i_]), n);
-    SB_MOTION_COMPARE(4, SB_QUAT, QN_S(qn_slerp_n)(in->p, in->q, in->t, got_, n),
-                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->t[i_]), n);
-    SB_MOTION_COMPARE(5, SB_QUAT, QN_S(qn_normalize_canonical_n)(in->q, got_, n),
-                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
-}
+static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n); /* below */
 
 /* all the batch functions over the first n inputs of in */
 static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
@@ -245,6 +219,86 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
             in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
         }
         QN_S(sb_motion_random)(in, i);
+    }
+}
+
+/* ---- motion: rates, RK4, distance, slerp, canonical form ------------------ */
+
+static const char *const QN_S(sb_motion_names)[] = {"quat_rate_n",     "body_rate_n",
+                                                    "propagate_rk4_n", "angle_between_n",
+                                                    "slerp_n",         "normalize_canonical_n",
+                                                    "resample"};
+#define SB_MOTION ((int)(sizeof QN_S(sb_motion_names) / sizeof QN_S(sb_motion_names)[0]))
+static long QN_S(sb_motion_mismatch)[SB_MOTION];
+#define SB_MOTION_COMPARE(K, T, batch, single, n)                                             \
+    SB_COMPARE_IN(QN_S(sb_motion_names), QN_S(sb_motion_mismatch), K, T, batch, single, n)
+
+/* the sample times of the series in->q for resample: uneven, strictly increasing */
+static double QN_S(sb_times)[SB_CHUNK], QN_S(sb_new)[SB_CHUNK];
+
+/* qn_resample of element k, by bisection over the whole series */
+static SB_QUAT QN_S(sb_resample_one)(const SB_QUAT *q, size_t n, double x)
+{
+    const double *t = QN_S(sb_times);
+    size_t lo = 0, hi = n - 2;
+    if (!(x >= t[0] && x <= t[n - 1]))
+        return QN_S(qn_slerp)(q[0], q[1], (QN_REAL)NAN);
+    while (lo < hi) {
+        size_t mid = (lo + hi + 1) / 2;
+        if (t[mid] <= x)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return QN_S(qn_slerp)(q[lo], q[lo + 1], (QN_REAL)((x - t[lo]) / (t[lo + 1] - t[lo])));
+}
+
+/* new times: the samples' own, between them (sorted, faster and slower than the samples,
+ * and in random order), the ends, outside, not finite */
+static void QN_S(sb_new_times)(size_t n)
+{
+    const double *t = QN_S(sb_times);
+    double *x = QN_S(sb_new);
+    size_t k;
+    for (k = 0; k < n; k++) {
+        unsigned kind = QN_S(sb_pick)(8);
+        size_t j = kind == 0 ? (size_t)QN_S(sb_pick)((unsigned)n) : k * (kind + 1) / 4 % n;
+        x[k] = t[j];
+        if (kind >= 2 && j + 1 < n)
+            x[k] += (t[j + 1] - t[j]) * (QN_S(sb_uniform)() + 1) / 2;
+        if (kind == 1) {
+            static const double odd[] = {-1e300, -1, 1e300, NAN, INFINITY, -INFINITY};
+            x[k] = QN_S(sb_pick)(2) ? odd[QN_S(sb_pick)(6)] : t[QN_S(sb_pick)(2) ? 0 : n - 1];
+        }
+    }
+}
+
+/* p as the rate of q (qdot), q's partner of angle_between and slerp, v as the rate, t as
+ * the fraction and the step; q as the series of resample */
+static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n)
+{
+    SB_MOTION_COMPARE(0, SB_QUAT, QN_S(qn_quat_rate_n)(in->q, in->v, got_, n),
+                      QN_S(qn_quat_rate)(in->q[i_], in->v[i_]), n);
+    SB_MOTION_COMPARE(1, SB_VEC3, QN_S(qn_body_rate_n)(in->q, in->p, got_, n),
+                      QN_S(qn_body_rate)(in->q[i_], in->p[i_]), n);
+    SB_MOTION_COMPARE(2, SB_QUAT, QN_S(qn_propagate_rk4_n)(in->q, in->v, in->t, got_, n),
+                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(3, QN_REAL, QN_S(qn_angle_between_n)(in->p, in->q, got_, n),
+                      QN_S(qn_angle_between)(in->p[i_], in->q[i_]), n);
+    SB_MOTION_COMPARE(4, SB_QUAT, QN_S(qn_slerp_n)(in->p, in->q, in->t, got_, n),
+                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(5, SB_QUAT, QN_S(qn_normalize_canonical_n)(in->q, got_, n),
+                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
+    if (n >= 2) {
+        size_t k;
+        QN_S(sb_times)[0] = QN_S(sb_uniform)();
+        for (k = 1; k < n; k++)
+            QN_S(sb_times)[k] = QN_S(sb_times)[k - 1] + ldexp(QN_S(sb_uniform)() + 1.5,
+                                                              -(int)QN_S(sb_pick)(20));
+        QN_S(sb_new_times)(n);
+        SB_MOTION_COMPARE(6, SB_QUAT,
+                          QN_S(qn_resample)(in->q, QN_S(sb_times), n, QN_S(sb_new), n, got_),
+                          QN_S(sb_resample_one)(in->q, n, QN_S(sb_new)[i_]), n);
     }
 }
 

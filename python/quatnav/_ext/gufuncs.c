@@ -441,7 +441,55 @@ static void scatter(char *base, npy_intp n, npy_intp ns, npy_intp cs, int ncomp,
         }                                                                                      \
         END_LOOP;                                                                              \
     }
+/* (n,4),(n),(m)->(m,4): dims[1] = n, dims[3] = m; the new times in pieces on
+ * qn_parallel_for's threads, each piece searching on its own (every result is that of
+ * its own time alone) */
+typedef struct {
+    const char *q, *t, *t_new;
+    char *out;
+    size_t n;
+} resample_ctx;
+#define RESAMPLE_LOOP_T(NAME, S, T)                                                            \
+    static void NAME##_piece(void *ctx, size_t begin, size_t end)                              \
+    {                                                                                          \
+        const resample_ctx *c = ctx;                                                           \
+        qn_resample##S((const qn_quat##S *)(const void *)c->q,                                 \
+                       (const double *)(const void *)c->t, c->n,                               \
+                       (const double *)(const void *)c->t_new + begin, end - begin,            \
+                       (qn_quat##S *)(void *)c->out + begin);                                  \
+    }                                                                                          \
+    static void NAME(char **args, npy_intp const *dims, npy_intp const *steps, void *data)     \
+    {                                                                                          \
+        npy_intp i, j, n = dims[1], m = dims[3];                                               \
+        BEGIN_LOOP;                                                                            \
+        (void)data;                                                                            \
+        for (i = 0; i < dims[0]; i++) {                                                        \
+            char *own_q, *own_t, *own_x, *own_o, *qo = args[3] + i * steps[3];                 \
+            char *q = contiguous(args[0] + i * steps[0], n, steps[4], steps[5], 4, sizeof(T),  \
+                                 1, &own_q);                                                   \
+            char *t = contiguous(args[1] + i * steps[1], n, steps[6], 0, 1, sizeof(double), 1, \
+                                 &own_t);                                                      \
+            char *x = contiguous(args[2] + i * steps[2], m, steps[7], 0, 1, sizeof(double), 1, \
+                                 &own_x);                                                      \
+            char *o = contiguous(qo, m, steps[8], steps[9], 4, sizeof(T), 0, &own_o);          \
+            if (q != NULL && t != NULL && x != NULL && o != NULL) {                            \
+                resample_ctx c = {q, t, x, o, (size_t)n};                                      \
+                qn_parallel_for((size_t)m, NAME##_piece, &c);                                  \
+                scatter(qo, m, steps[8], steps[9], 4, sizeof(T), own_o);                       \
+            } else {                                                                           \
+                for (j = 0; j < m; j++)                                                        \
+                    STORE_quat(T, qo + j * steps[8], steps + 9, NAN_QUAT(S));                  \
+            }                                                                                  \
+            PyMem_RawFree(own_q);                                                              \
+            PyMem_RawFree(own_t);                                                              \
+            PyMem_RawFree(own_x);                                                              \
+            PyMem_RawFree(own_o);                                                              \
+        }                                                                                      \
+        END_LOOP;                                                                              \
+    }
 #define NAN_QUAT(S) ((qn_quat##S){NAN, NAN, NAN, NAN})
+RESAMPLE_LOOP_T(resample_d, , double)
+RESAMPLE_LOOP_T(resample_f, f, float)
 INTEGRATE_LOOP_T(integrate_rk4_d, , double)
 INTEGRATE_LOOP_T(integrate_rk4_f, f, float)
 DELTA_THETA_LOOP_T(apply_delta_theta_d, , double, 1)
@@ -499,6 +547,7 @@ LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 #define TYPES4 {NPY_FLOAT, NPY_FLOAT, NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
 /* times stay double in the float loop */
 #define TYPES_SERIES {NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
+#define TYPES_RESAMPLE {NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
 
 typedef struct {
     const char *name;
@@ -535,6 +584,7 @@ static gufunc_spec specs[] = {
     {"propagate", LOOPS(propagate), TYPES4, 3, 1, "(4),(3),()->(4)"},
     {"propagate_rk4", LOOPS(propagate_rk4), TYPES4, 3, 1, "(4),(3),()->(4)"},
     {"integrate_rk4", LOOPS(integrate_rk4), TYPES_SERIES, 3, 1, "(4),(n,3),(n)->(n,4)"},
+    {"resample", LOOPS(resample), TYPES_RESAMPLE, 3, 1, "(n,4),(n),(m)->(m,4)"},
     {"apply_delta_theta", LOOPS(apply_delta_theta), TYPES3, 2, 1, "(4),(n,3)->(n,4)"},
     {"apply_delta_theta_plain", LOOPS(apply_delta_theta_plain), TYPES3, 2, 1, "(4),(n,3)->(n,4)"},
     {"quat_to_mrp", LOOPS(quat_to_mrp), TYPES2, 1, 1, "(4)->(3)"},
