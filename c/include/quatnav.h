@@ -367,7 +367,8 @@ void qn_integrate_rk4f(qn_quatf q0, const qn_vec3f *omega_body, const double *t,
  * t[i] <= t_new[k], f = (t_new[k] - t[i]) / (t[i + 1] - t[i]) (in double, then
  * rounded to the precision), so that out[k] is +-q[i]/|q[i]| at t_new[k] = t[i].
  * NaN for times outside [t[0], t[n - 1]] and when n < 2. Each search starts
- * from the answer for t_new[k - 1]: sorted times cost O(1) each. */
+ * from the answer for t_new[k - 1]: sorted times cost O(1) each. out may not
+ * overlap q. */
 void qn_resample(const qn_quat *q, const double *t, size_t n, const double *t_new, size_t m,
                  qn_quat *out);
 void qn_resamplef(const qn_quatf *q, const double *t, size_t n, const double *t_new, size_t m,

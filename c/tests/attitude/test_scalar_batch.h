@@ -227,7 +227,10 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
 static const char *const QN_S(sb_motion_names)[] = {"quat_rate_n",     "body_rate_n",
                                                     "propagate_rk4_n", "angle_between_n",
                                                     "slerp_n",         "normalize_canonical_n",
-                                                    "resample"};
+                                                    "resample",
+                                                    "slerp_n in place",
+                                                    "propagate_rk4_n in place",
+                                                    "normalize_canonical_n in place"};
 #define SB_MOTION ((int)(sizeof QN_S(sb_motion_names) / sizeof QN_S(sb_motion_names)[0]))
 static long QN_S(sb_motion_mismatch)[SB_MOTION];
 #define SB_MOTION_COMPARE(K, T, batch, single, n)                                             \
@@ -288,6 +291,19 @@ static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n)
     SB_MOTION_COMPARE(4, SB_QUAT, QN_S(qn_slerp_n)(in->p, in->q, in->t, got_, n),
                       QN_S(qn_slerp)(in->p[i_], in->q[i_], in->t[i_]), n);
     SB_MOTION_COMPARE(5, SB_QUAT, QN_S(qn_normalize_canonical_n)(in->q, got_, n),
+                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
+    /* in place: the output is the first input's array */
+    SB_MOTION_COMPARE(7, SB_QUAT,
+                      (memcpy(got_, in->p, n * sizeof got_[0]),
+                       QN_S(qn_slerp_n)(got_, in->q, in->t, got_, n)),
+                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(8, SB_QUAT,
+                      (memcpy(got_, in->q, n * sizeof got_[0]),
+                       QN_S(qn_propagate_rk4_n)(got_, in->v, in->t, got_, n)),
+                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->t[i_]), n);
+    SB_MOTION_COMPARE(9, SB_QUAT,
+                      (memcpy(got_, in->q, n * sizeof got_[0]),
+                       QN_S(qn_normalize_canonical_n)(got_, got_, n)),
                       QN_S(qn_normalize_canonical)(in->q[i_]), n);
     if (n >= 2) {
         size_t k;
