@@ -115,16 +115,19 @@ void QN_S(qn_integrate_rk4)(QN_QUAT q0, const QN_VEC3 *omega_body, const double 
 }
 
 /* The last i <= n - 2 with t[i] <= x, for t[0] <= x, searched from i (the answer for the
- * previous time): a few steps forward, which is all that sorted times at about the rate of
- * the samples need, then by bisection. */
+ * previous time): sorted times at about the samples' rate are within the next four
+ * samples, compared at once (t increases, so the true comparisons come first and their
+ * count is the step: no branch to mispredict); the rest by bisection. */
 static size_t QN_S(interval)(const double *t, size_t n, size_t i, double x)
 {
-    size_t lo = x < t[i] ? 0 : i, hi = x < t[i] ? i : n - 2, steps = 0;
+    size_t lo = x < t[i] ? 0 : i, hi = x < t[i] ? i : n - 2;
     /* t[lo] <= x, the answer in [lo, hi] */
-    while (lo < hi && steps++ < 4) {
-        if (t[lo + 1] > x)
-            return lo;
-        lo++;
+    if (lo + 4 <= hi) {
+        size_t k = (size_t)(t[lo + 1] <= x) + (size_t)(t[lo + 2] <= x) +
+                   (size_t)(t[lo + 3] <= x) + (size_t)(t[lo + 4] <= x);
+        if (k < 4)
+            return lo + k;
+        lo += 4;
     }
     while (lo < hi) {
         size_t mid = lo + (hi - lo + 1) / 2;
