@@ -502,6 +502,14 @@ def inputs(kind: str, n: int, dtype: type, rng: np.random.Generator) -> np.ndarr
         x = inputs("dcm", n, dtype, rng).astype(np.float64)
         x[9::59, 0, :] = [0, 0, -1]
         x[10::53, 0, :2] *= 1e-9
+    elif kind == "fraction":  # slerp's t, propagate's dt
+        x = rng.uniform(-0.5, 1.5, n)
+        x[::7] = 0
+        x[1::7] = 1
+        x[2::11] = 0.5
+        x[3::101] = np.nan
+        x[4::103] = np.inf
+        x[5::107] = 1e30
     elif kind == "ypr":
         x = rng.uniform(-4, 4, (n, 3))
         x[6::71, 0] = 1e7  # beyond the vector argument reduction
@@ -575,6 +583,15 @@ BATCH: dict[str, tuple[Callable[..., np.ndarray], tuple[str, ...]]] = {
         f"euler_to_quat_{seq}": (_ext.euler_to_quat[seq], (kind,))
         for seq, kind in (("XYZ", "ypr"), ("zyx", "ypr"), ("XYX", "proper"), ("zxz", "proper"))
     },
+    "normalize_canonical": (lambda q, **kw: qn.normalize(q, canonical=True, **kw), ("quat",)),
+    "quat_rate": (qn.quat_rate, ("quat", "vec")),
+    "body_rate": (qn.body_rate, ("quat", "quat")),
+    "propagate_rk4": (
+        lambda q, w, dt, **kw: qn.propagate(q, w, dt, method="rk4", **kw),
+        ("quat", "vec", "fraction"),
+    ),
+    "angle_between": (qn.angle_between, ("quat", "quat")),
+    "slerp": (qn.slerp, ("quat", "quat", "fraction")),
 }
 
 
@@ -659,6 +676,7 @@ DEGREES: dict[str, tuple[Callable[..., Any], tuple[str, ...], tuple[int, ...], t
     "quat_to_axis_angle": (qn.quat_to_axis_angle, ("rotation",), (), (1,)),
     "rotvec_to_quat": (qn.rotvec_to_quat, ("rotvec",), (0,), ()),
     "quat_to_rotvec": (qn.quat_to_rotvec, ("rotation",), (), (0,)),
+    "angle_between": (qn.angle_between, ("quat", "quat"), (), (0,)),
     "ypr_to_dcm": (qn.ypr_to_dcm, ("ypr",), (0,), ()),
     "dcm_to_ypr": (qn.dcm_to_ypr, ("dcm_lock",), (), (0,)),
     **{

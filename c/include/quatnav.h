@@ -338,6 +338,20 @@ void qn_quat_to_euler_n(const qn_quat *q, qn_euler_seq seq, qn_euler *angles, si
 void qn_quat_to_euler_nf(const qn_quatf *q, qn_euler_seq seq, qn_eulerf *angles, size_t n);
 void qn_euler_to_quat_n(const qn_euler *angles, qn_euler_seq seq, qn_quat *q, size_t n);
 void qn_euler_to_quat_nf(const qn_eulerf *angles, qn_euler_seq seq, qn_quatf *q, size_t n);
+void qn_normalize_canonical_n(const qn_quat *q, qn_quat *out, size_t n);
+void qn_normalize_canonical_nf(const qn_quatf *q, qn_quatf *out, size_t n);
+void qn_quat_rate_n(const qn_quat *q, const qn_vec3 *omega_body, qn_quat *qdot, size_t n);
+void qn_quat_rate_nf(const qn_quatf *q, const qn_vec3f *omega_body, qn_quatf *qdot, size_t n);
+void qn_body_rate_n(const qn_quat *q, const qn_quat *qdot, qn_vec3 *omega_body, size_t n);
+void qn_body_rate_nf(const qn_quatf *q, const qn_quatf *qdot, qn_vec3f *omega_body, size_t n);
+void qn_angle_between_n(const qn_quat *p, const qn_quat *q, double *angle, size_t n);
+void qn_angle_between_nf(const qn_quatf *p, const qn_quatf *q, float *angle, size_t n);
+void qn_slerp_n(const qn_quat *p, const qn_quat *q, const double *t, qn_quat *out, size_t n);
+void qn_slerp_nf(const qn_quatf *p, const qn_quatf *q, const float *t, qn_quatf *out, size_t n);
+void qn_propagate_rk4_n(const qn_quat *q, const qn_vec3 *omega_body, const double *dt,
+                        qn_quat *out, size_t n);
+void qn_propagate_rk4_nf(const qn_quatf *q, const qn_vec3f *omega_body, const float *dt,
+                         qn_quatf *out, size_t n);
 
 /* Which code the batch functions run in this process: "avx512", "avx2+fma", "neon" or
  * "scalar". */
@@ -376,6 +390,19 @@ void qn_integrate_rk4(qn_quat q0, const qn_vec3 *omega_body, const double *t, si
                       qn_quat *q_out);
 void qn_integrate_rk4f(qn_quatf q0, const qn_vec3f *omega_body, const double *t, size_t n,
                        qn_quatf *q_out);
+
+/* An attitude series q[0..n-1] at times t[0..n-1] (seconds, strictly increasing,
+ * n >= 2; double also in the float version) at the times t_new[0..m-1], in any
+ * order: out[k] = qn_slerp(q[i], q[i + 1], f) for the last i <= n - 2 with
+ * t[i] <= t_new[k], f = (t_new[k] - t[i]) / (t[i + 1] - t[i]) (in double, then
+ * rounded to the precision), so that out[k] is +-q[i]/|q[i]| at t_new[k] = t[i].
+ * NaN for times outside [t[0], t[n - 1]] and when n < 2. Each search starts
+ * from the answer for t_new[k - 1]: sorted times cost O(1) each. out may not
+ * overlap q. */
+void qn_resample(const qn_quat *q, const double *t, size_t n, const double *t_new, size_t m,
+                 qn_quat *out);
+void qn_resamplef(const qn_quatf *q, const double *t, size_t n, const double *t_new, size_t m,
+                  qn_quatf *out);
 
 /* Angle increments dtheta[0..n-1] (rad, body axes: the integral of the body
  * rate over each sample interval, as VectorNav's DeltaTheta output after

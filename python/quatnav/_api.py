@@ -27,16 +27,6 @@ def to_radians(angles: ArrayLike, degrees: bool) -> ArrayLike:
     return np.radians(angles) if degrees else angles
 
 
-def from_radians(angles: Any, degrees: bool) -> Any:
-    """Radians converted to degrees when ``degrees``, in place for an array (which may be
-    the caller's ``out``); a 0-d result of a gufunc is a numpy scalar, converted anew."""
-    if not degrees:
-        return angles
-    if isinstance(angles, np.ndarray):
-        return np.degrees(angles, out=angles)
-    return np.degrees(angles)
-
-
 def into(out: np.ndarray | None, result: np.ndarray) -> np.ndarray:
     """``result``, or ``result`` written into ``out`` and ``out`` returned, with the rules
     of a gufunc's ``out=``: ``result`` must broadcast to its shape and cast to its dtype

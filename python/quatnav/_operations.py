@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _ext
-from ._api import Array, from_radians, gufunc
+from ._api import Array, gufunc
 
 __all__ = [
     "align",
@@ -288,7 +288,7 @@ def angle_between(
     >>> float(qn.angle_between(p, q, degrees=True))
     1e-08
     """
-    return from_radians(_ext.angle_between(p, q, out=out), degrees)
+    return (_ext.angle_between_degrees if degrees else _ext.angle_between)(p, q, out=out)
 
 
 @gufunc(_ext.slerp)

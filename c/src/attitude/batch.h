@@ -115,6 +115,12 @@ QN_BATCH1(mrp_to_quat, QN_VEC3, QN_QUAT)
 QN_BATCH1(quat_to_gibbs, QN_QUAT, QN_VEC3)
 QN_BATCH1(gibbs_to_quat, QN_VEC3, QN_QUAT)
 QN_BATCH3(propagate, QN_QUAT, QN_VEC3, QN_REAL, QN_QUAT)
+QN_BATCH1(normalize_canonical, QN_QUAT, QN_QUAT)
+QN_BATCH2(quat_rate, QN_QUAT, QN_VEC3, QN_QUAT)
+QN_BATCH2(body_rate, QN_QUAT, QN_QUAT, QN_VEC3)
+QN_BATCH2(angle_between, QN_QUAT, QN_QUAT, QN_REAL)
+QN_BATCH3(slerp, QN_QUAT, QN_QUAT, QN_REAL, QN_QUAT)
+QN_BATCH3(propagate_rk4, QN_QUAT, QN_VEC3, QN_REAL, QN_QUAT)
 
 #undef QN_BATCH_RUN
 #undef QN_IN

@@ -42,6 +42,9 @@
 #undef QN_V_NEG
 #undef QN_V_DRIVER_AXES
 #undef QN_V_AXES
+/* kernels_motion.h */
+#undef QN_V_ZERO4
+#undef QN_V_FINITE
 
 /* the vector types and operations every backend defines, for the next backend or precision */
 #undef QN_V

@@ -291,6 +291,65 @@ QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
 QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
 QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
 
+/* inputs and outputs of any number of reals (as QN_V_DRIVER1: whole blocks in place, the
+ * tail padded with copies of the last element) */
+
+/* two inputs of NA and NB reals, an output of NO reals per element */
+#define QN_V_DRIVER21(NAME, BLOCK, NA, NB, NO)                                                 \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
+    {                                                                                          \
+        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tout[QN_W * (NO)];                           \
+        size_t i, k;                                                                           \
+        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
+            BLOCK(a + i * (NA), b + i * (NB), out + i * (NO));                                 \
+        if (i < n) {                                                                           \
+            for (k = 0; k < QN_W; k++) {                                                       \
+                QN_V_TAIL_N(a, ta, i, n, k, NA);                                               \
+                QN_V_TAIL_N(b, tb, i, n, k, NB);                                               \
+            }                                                                                  \
+            BLOCK(ta, tb, tout);                                                               \
+            QN_V(copy_out)(out + i * (NO), tout, (n - i) * (NO));                              \
+        }                                                                                      \
+    }
+
+/* one input of NI reals, two outputs of NO and NP reals per element */
+#define QN_V_DRIVER12(NAME, BLOCK, NI, NO, NP)                                                 \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *o, QN_REAL *p, size_t n)             \
+    {                                                                                          \
+        QN_REAL tin[QN_W * (NI)], to[QN_W * (NO)], tp[QN_W * (NP)];                            \
+        size_t i, k;                                                                           \
+        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
+            BLOCK(in + i * (NI), o + i * (NO), p + i * (NP));                                  \
+        if (i < n) {                                                                           \
+            for (k = 0; k < QN_W; k++)                                                         \
+                QN_V_TAIL_N(in, tin, i, n, k, NI);                                             \
+            BLOCK(tin, to, tp);                                                                \
+            QN_V(copy_out)(o + i * (NO), to, (n - i) * (NO));                                  \
+            QN_V(copy_out)(p + i * (NP), tp, (n - i) * (NP));                                  \
+        }                                                                                      \
+    }
+
+/* three inputs of NA, NB and NC reals, an output of NO reals per element */
+#define QN_V_DRIVER31(NAME, BLOCK, NA, NB, NC, NO)                                             \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, const QN_REAL *c,            \
+                              QN_REAL *out, size_t n)                                          \
+    {                                                                                          \
+        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tc[QN_W * (NC)], tout[QN_W * (NO)];          \
+        size_t i, k;                                                                           \
+        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
+            BLOCK(a + i * (NA), b + i * (NB), c + i * (NC), out + i * (NO));                   \
+        if (i < n) {                                                                           \
+            for (k = 0; k < QN_W; k++) {                                                       \
+                QN_V_TAIL_N(a, ta, i, n, k, NA);                                               \
+                QN_V_TAIL_N(b, tb, i, n, k, NB);                                               \
+                QN_V_TAIL_N(c, tc, i, n, k, NC);                                               \
+            }                                                                                  \
+            BLOCK(ta, tb, tc, tout);                                                           \
+            QN_V(copy_out)(out + i * (NO), tout, (n - i) * (NO));                              \
+        }                                                                                      \
+    }
+
 /* the families of kernels, after the drivers, which they use */
 #include "kernels_vectors.h"
 #include "kernels_euler.h"
+#include "kernels_motion.h"

@@ -24,6 +24,7 @@ typedef struct {
     SB_VEC3 v[SB_CHUNK];
     SB_QUAT e[SB_CHUNK]; /* for the Euler sequences: next to and at their locks */
     SB_EULER t[SB_CHUNK];
+    QN_REAL tau[SB_CHUNK]; /* slerp's fraction, propagate_rk4's step */
 } QN_S(sb_inputs);
 
 /* the first differences found, per function */
@@ -35,18 +36,22 @@ static const char *const QN_S(sb_names)[] = {
 static long QN_S(sb_mismatch)[SB_FUNCTIONS];
 
 #define SB_COMPARE(K, T, batch, single, n)                                                    \
+    SB_COMPARE_IN(QN_S(sb_names), QN_S(sb_mismatch), K, T, batch, single, n)
+#define SB_COMPARE_IN(NAMES, MISMATCH, K, T, batch, single, n)                                \
     do {                                                                                       \
         static T got_[SB_CHUNK];                                                               \
         size_t i_;                                                                             \
         batch;                                                                                 \
         for (i_ = 0; i_ < (n); i_++) {                                                         \
             T one_ = single;                                                                   \
-            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && QN_S(sb_mismatch)[K]++ < 3)     \
+            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && MISMATCH[K]++ < 3)              \
                 fprintf(stderr, "  %s (%s) element %lu: batch and single value differ\n",      \
-                        QN_S(sb_names)[K], sizeof(QN_REAL) == 8 ? "double" : "float",              \
+                        NAMES[K], sizeof(QN_REAL) == 8 ? "double" : "float",                   \
                         (unsigned long)i_);                                                    \
         }                                                                                      \
     } while (0)
+
+static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n); /* below */
 
 /* the batch functions without a sequence over the first n inputs of in */
 static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
@@ -71,6 +76,7 @@ static void QN_S(sb_run)(const QN_S(sb_inputs) * in, size_t n)
                n);
     SB_COMPARE(10, SB_YPR, QN_S(qn_dcm_to_ypr_n)(in->C, got_, n), QN_S(qn_dcm_to_ypr)(in->C[i_]),
                n);
+    QN_S(sb_motion_run)(in, n);
 }
 
 /* the Euler functions of sequence number s of 24 (0..11 intrinsic, in the order of
@@ -186,6 +192,51 @@ static QN_REAL QN_S(sb_angle)(void)
     }
 }
 
+/* the pairs and fractions of motion: p the same attitude as q (equal, opposite, scaled,
+ * an ulp or a tiny rotation away), t at the ends, the middle, outside [0, 1], huge, tiny,
+ * not finite; huge rates */
+static void QN_S(sb_motion_random)(QN_S(sb_inputs) * in, size_t i)
+{
+    static const double ts[] = {0, 1, 0.5, -0.0, 2, -1, 1e10, 1e-30, NAN, INFINITY, -INFINITY};
+    SB_QUAT *p = &in->p[i], q = in->q[i];
+    QN_REAL s;
+    /* (of a finite q only: multiply_n, given NaNs of both signs in one element, may keep
+     * either, as the single-value function's compiled operand order may) */
+    unsigned kind = isfinite(q.x) && isfinite(q.y) && isfinite(q.z) && isfinite(q.w)
+                        ? QN_S(sb_pick)(12)
+                        : 12;
+    switch (kind) {
+    case 0:
+        *p = q;
+        break;
+    case 1:
+        p->x = -q.x, p->y = -q.y, p->z = -q.z, p->w = -q.w;
+        break;
+    case 2:
+        s = QN_S(sb_scale)();
+        p->x = q.x * s, p->y = q.y * s, p->z = q.z * s, p->w = q.w * s;
+        break;
+    case 3:
+        *p = q;
+        p->w = QN_M(nextafter)(q.w, 2);
+        break;
+    case 4: /* a rotation of 1e-3 .. 1e-13 rad */
+        s = (QN_REAL)ldexp(1.0, -10 - (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 34 : 14));
+        p->x = s * (QN_REAL)QN_S(sb_uniform)(), p->y = s * (QN_REAL)QN_S(sb_uniform)();
+        p->z = s * (QN_REAL)QN_S(sb_uniform)(), p->w = 1;
+        *p = QN_S(qn_multiply)(*p, q);
+        break;
+    default:
+        break;
+    }
+    in->tau[i] = QN_S(sb_pick)(2) ? (QN_REAL)ts[QN_S(sb_pick)(sizeof ts / sizeof ts[0])]
+                                : (QN_REAL)(QN_S(sb_uniform)() + 0.5);
+    if (QN_S(sb_pick)(16) == 0) { /* huge rates */
+        s = (QN_REAL)ldexp(1.0, (int)QN_S(sb_pick)(sizeof(QN_REAL) == 8 ? 1000 : 120));
+        in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
+    }
+}
+
 static void QN_S(sb_random)(QN_S(sb_inputs) * in)
 {
     size_t i;
@@ -207,6 +258,103 @@ static void QN_S(sb_random)(QN_S(sb_inputs) * in)
             QN_REAL s = QN_S(sb_pick)(16) ? QN_S(sb_scale)() : 0;
             in->v[i].x *= s, in->v[i].y *= s, in->v[i].z *= s;
         }
+        QN_S(sb_motion_random)(in, i);
+    }
+}
+
+/* ---- motion: rates, RK4, distance, slerp, canonical form ------------------ */
+
+static const char *const QN_S(sb_motion_names)[] = {"quat_rate_n",     "body_rate_n",
+                                                    "propagate_rk4_n", "angle_between_n",
+                                                    "slerp_n",         "normalize_canonical_n",
+                                                    "resample",
+                                                    "slerp_n in place",
+                                                    "propagate_rk4_n in place",
+                                                    "normalize_canonical_n in place"};
+#define SB_MOTION ((int)(sizeof QN_S(sb_motion_names) / sizeof QN_S(sb_motion_names)[0]))
+static long QN_S(sb_motion_mismatch)[SB_MOTION];
+#define SB_MOTION_COMPARE(K, T, batch, single, n)                                             \
+    SB_COMPARE_IN(QN_S(sb_motion_names), QN_S(sb_motion_mismatch), K, T, batch, single, n)
+
+/* the sample times of the series in->q for resample: uneven, strictly increasing */
+static double QN_S(sb_times)[SB_CHUNK], QN_S(sb_new)[SB_CHUNK];
+
+/* qn_resample of element k, by bisection over the whole series */
+static SB_QUAT QN_S(sb_resample_one)(const SB_QUAT *q, size_t n, double x)
+{
+    const double *t = QN_S(sb_times);
+    size_t lo = 0, hi = n - 2;
+    if (!(x >= t[0] && x <= t[n - 1]))
+        return QN_S(qn_slerp)(q[0], q[1], (QN_REAL)NAN);
+    while (lo < hi) {
+        size_t mid = (lo + hi + 1) / 2;
+        if (t[mid] <= x)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return QN_S(qn_slerp)(q[lo], q[lo + 1], (QN_REAL)((x - t[lo]) / (t[lo + 1] - t[lo])));
+}
+
+/* new times: the samples' own, between them (sorted, faster and slower than the samples,
+ * and in random order), the ends, outside, not finite */
+static void QN_S(sb_new_times)(size_t n)
+{
+    const double *t = QN_S(sb_times);
+    double *x = QN_S(sb_new);
+    size_t k;
+    for (k = 0; k < n; k++) {
+        unsigned kind = QN_S(sb_pick)(8);
+        size_t j = kind == 0 ? (size_t)QN_S(sb_pick)((unsigned)n) : k * (kind + 1) / 4 % n;
+        x[k] = t[j];
+        if (kind >= 2 && j + 1 < n)
+            x[k] += (t[j + 1] - t[j]) * (QN_S(sb_uniform)() + 1) / 2;
+        if (kind == 1) {
+            static const double odd[] = {-1e300, -1, 1e300, NAN, INFINITY, -INFINITY};
+            x[k] = QN_S(sb_pick)(2) ? odd[QN_S(sb_pick)(6)] : t[QN_S(sb_pick)(2) ? 0 : n - 1];
+        }
+    }
+}
+
+/* p as the rate of q (qdot), q's partner of angle_between and slerp, v as the rate, t as
+ * the fraction and the step; q as the series of resample */
+static void QN_S(sb_motion_run)(const QN_S(sb_inputs) * in, size_t n)
+{
+    SB_MOTION_COMPARE(0, SB_QUAT, QN_S(qn_quat_rate_n)(in->q, in->v, got_, n),
+                      QN_S(qn_quat_rate)(in->q[i_], in->v[i_]), n);
+    SB_MOTION_COMPARE(1, SB_VEC3, QN_S(qn_body_rate_n)(in->q, in->p, got_, n),
+                      QN_S(qn_body_rate)(in->q[i_], in->p[i_]), n);
+    SB_MOTION_COMPARE(2, SB_QUAT, QN_S(qn_propagate_rk4_n)(in->q, in->v, in->tau, got_, n),
+                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->tau[i_]), n);
+    SB_MOTION_COMPARE(3, QN_REAL, QN_S(qn_angle_between_n)(in->p, in->q, got_, n),
+                      QN_S(qn_angle_between)(in->p[i_], in->q[i_]), n);
+    SB_MOTION_COMPARE(4, SB_QUAT, QN_S(qn_slerp_n)(in->p, in->q, in->tau, got_, n),
+                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->tau[i_]), n);
+    SB_MOTION_COMPARE(5, SB_QUAT, QN_S(qn_normalize_canonical_n)(in->q, got_, n),
+                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
+    /* in place: the output is the first input's array */
+    SB_MOTION_COMPARE(7, SB_QUAT,
+                      (memcpy(got_, in->p, n * sizeof got_[0]),
+                       QN_S(qn_slerp_n)(got_, in->q, in->tau, got_, n)),
+                      QN_S(qn_slerp)(in->p[i_], in->q[i_], in->tau[i_]), n);
+    SB_MOTION_COMPARE(8, SB_QUAT,
+                      (memcpy(got_, in->q, n * sizeof got_[0]),
+                       QN_S(qn_propagate_rk4_n)(got_, in->v, in->tau, got_, n)),
+                      QN_S(qn_propagate_rk4)(in->q[i_], in->v[i_], in->tau[i_]), n);
+    SB_MOTION_COMPARE(9, SB_QUAT,
+                      (memcpy(got_, in->q, n * sizeof got_[0]),
+                       QN_S(qn_normalize_canonical_n)(got_, got_, n)),
+                      QN_S(qn_normalize_canonical)(in->q[i_]), n);
+    if (n >= 2) {
+        size_t k;
+        QN_S(sb_times)[0] = QN_S(sb_uniform)();
+        for (k = 1; k < n; k++)
+            QN_S(sb_times)[k] = QN_S(sb_times)[k - 1] + ldexp(QN_S(sb_uniform)() + 1.5,
+                                                              -(int)QN_S(sb_pick)(20));
+        QN_S(sb_new_times)(n);
+        SB_MOTION_COMPARE(6, SB_QUAT,
+                          QN_S(qn_resample)(in->q, QN_S(sb_times), n, QN_S(sb_new), n, got_),
+                          QN_S(sb_resample_one)(in->q, n, QN_S(sb_new)[i_]), n);
     }
 }
 
@@ -326,6 +474,7 @@ static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
         in->p[i] = in->q[nq - 1 - i];
         in->v[i].x = in->a[na - 1 - i].yaw, in->v[i].y = in->a[na - 1 - i].pitch;
         in->v[i].z = in->a[na - 1 - i].roll;
+        in->tau[i] = in->a[i].yaw / 4;
     }
     QN_S(sb_run)(in, n);
     /* the DCM functions' own tables; every sequence over the Euler tables' inputs (after
@@ -357,11 +506,15 @@ static void QN_S(test_scalar_batch)(const char *dir)
     }
     for (k = 0; k < SB_FUNCTIONS; k++)
         same &= QN_S(sb_mismatch)[k] == 0;
+    for (k = 0; k < SB_MOTION; k++)
+        same &= QN_S(sb_motion_mismatch)[k] == 0;
     printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
            same ? "the same bits" : "DIFFERENT", SB_RANDOM);
     for (k = 0; k < SB_FUNCTIONS; k++)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
+    for (k = 0; k < SB_MOTION; k++)
+        CHECK(QN_S(sb_motion_mismatch)[k] == 0, QN_S(sb_motion_names)[k]);
 }
 
 /* ---- the three-component attitudes and propagate ---------------------------- */
@@ -532,8 +685,8 @@ static void QN_S(sbv_reference)(const char *dir, const char *quats, const char *
                                 QN_S(sbv_inputs) * in)
 {
     static QN_REAL r[SB_CHUNK * 4];
-    size_t nq = QN_S(sb_read)(dir, quats, 4, (QN_REAL *)(void *)in->q);
-    size_t n3 = QN_S(sb_read)(dir, vecs, nv, r), n = nq > n3 ? nq : n3, i;
+    size_t nq = SB_READ(dir, quats, 0, 4, in->q, 0);
+    size_t n3 = QN_S(sb_read)(dir, vecs, 0, nv, r, SB_CHUNK), n = nq > n3 ? nq : n3, i;
     CHECK(nq > 0 && n3 > 0, "reference inputs for the scalar == batch test");
     if (nq == 0 || n3 == 0)
         return;
@@ -583,3 +736,6 @@ static void QN_S(test_scalar_batch_vectors)(const char *dir)
 #undef SB_FUNCTIONS
 #undef SB_RANDOM
 #undef SB_COMPARE
+#undef SB_COMPARE_IN
+#undef SB_MOTION
+#undef SB_MOTION_COMPARE

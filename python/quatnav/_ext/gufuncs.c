@@ -129,27 +129,6 @@ typedef int qn_boolf;
         END_LOOP;                                                                              \
     }
 
-/* three inputs -> one output */
-#define LOOP_3_1(NAME, FN, IN0, IN1, IN2, OUT)                                                 \
-    LOOP_3_1_T(NAME##_d, FN, , double, IN0, IN1, IN2, OUT)                                     \
-    LOOP_3_1_T(NAME##_f, FN##f, f, float, IN0, IN1, IN2, OUT)
-#define LOOP_3_1_T(NAME, FN, S, T, IN0, IN1, IN2, OUT)                                         \
-    static void NAME(char **args, npy_intp const *dims, npy_intp const *steps, void *data)     \
-    {                                                                                          \
-        const npy_intp *core0 = steps + 4, *core1 = core0 + NCORE_##IN0;                       \
-        const npy_intp *core2 = core1 + NCORE_##IN1, *core3 = core2 + NCORE_##IN2;             \
-        npy_intp i;                                                                            \
-        BEGIN_LOOP;                                                                            \
-        (void)data;                                                                            \
-        for (i = 0; i < dims[0]; i++) {                                                        \
-            qn_##OUT##S r = FN(LOAD_##IN0(S, T, args[0] + i * steps[0], core0),                \
-                               LOAD_##IN1(S, T, args[1] + i * steps[1], core1),                \
-                               LOAD_##IN2(S, T, args[2] + i * steps[2], core2));               \
-            STORE_##OUT(T, args[3] + i * steps[3], core3, r);                                  \
-        }                                                                                      \
-        END_LOOP;                                                                              \
-    }
-
 /* Batch loops: the core's batch functions (qn_*_n, vector code inside) over
  * pieces of the outer dimension, on qn_parallel_for's threads. An operand that
  * is a packed array of its value type (NREAL_x reals an element, PACKED_x core
@@ -508,7 +487,55 @@ static void scatter(char *base, npy_intp n, npy_intp ns, npy_intp cs, int ncomp,
         }                                                                                      \
         END_LOOP;                                                                              \
     }
+/* (n,4),(n),(m)->(m,4): dims[1] = n, dims[3] = m; the new times in pieces on
+ * qn_parallel_for's threads, each piece searching on its own (every result is that of
+ * its own time alone) */
+typedef struct {
+    const char *q, *t, *t_new;
+    char *out;
+    size_t n;
+} resample_ctx;
+#define RESAMPLE_LOOP_T(NAME, S, T)                                                            \
+    static void NAME##_piece(void *ctx, size_t begin, size_t end)                              \
+    {                                                                                          \
+        const resample_ctx *c = ctx;                                                           \
+        qn_resample##S((const qn_quat##S *)(const void *)c->q,                                 \
+                       (const double *)(const void *)c->t, c->n,                               \
+                       (const double *)(const void *)c->t_new + begin, end - begin,            \
+                       (qn_quat##S *)(void *)c->out + begin);                                  \
+    }                                                                                          \
+    static void NAME(char **args, npy_intp const *dims, npy_intp const *steps, void *data)     \
+    {                                                                                          \
+        npy_intp i, j, n = dims[1], m = dims[3];                                               \
+        BEGIN_LOOP;                                                                            \
+        (void)data;                                                                            \
+        for (i = 0; i < dims[0]; i++) {                                                        \
+            char *own_q, *own_t, *own_x, *own_o, *qo = args[3] + i * steps[3];                 \
+            char *q = contiguous(args[0] + i * steps[0], n, steps[4], steps[5], 4, sizeof(T),  \
+                                 1, &own_q);                                                   \
+            char *t = contiguous(args[1] + i * steps[1], n, steps[6], 0, 1, sizeof(double), 1, \
+                                 &own_t);                                                      \
+            char *x = contiguous(args[2] + i * steps[2], m, steps[7], 0, 1, sizeof(double), 1, \
+                                 &own_x);                                                      \
+            char *o = contiguous(qo, m, steps[8], steps[9], 4, sizeof(T), 0, &own_o);          \
+            if (q != NULL && t != NULL && x != NULL && o != NULL) {                            \
+                resample_ctx c = {q, t, x, o, (size_t)n};                                      \
+                qn_parallel_for((size_t)m, NAME##_piece, &c);                                  \
+                scatter(qo, m, steps[8], steps[9], 4, sizeof(T), own_o);                       \
+            } else {                                                                           \
+                for (j = 0; j < m; j++)                                                        \
+                    STORE_quat(T, qo + j * steps[8], steps + 9, NAN_QUAT(S));                  \
+            }                                                                                  \
+            PyMem_RawFree(own_q);                                                              \
+            PyMem_RawFree(own_t);                                                              \
+            PyMem_RawFree(own_x);                                                              \
+            PyMem_RawFree(own_o);                                                              \
+        }                                                                                      \
+        END_LOOP;                                                                              \
+    }
 #define NAN_QUAT(S) ((qn_quat##S){NAN, NAN, NAN, NAN})
+RESAMPLE_LOOP_T(resample_d, , double)
+RESAMPLE_LOOP_T(resample_f, f, float)
 INTEGRATE_LOOP_T(integrate_rk4_d, , double)
 INTEGRATE_LOOP_T(integrate_rk4_f, f, float)
 DELTA_THETA_LOOP_T(apply_delta_theta_d, , double, 1)
@@ -525,20 +552,20 @@ BATCH_1_1(dcm_to_quat, qn_dcm_to_quat_n, dcm, quat)
 LOOP_1_1(dcm_to_quat_nearest, qn_dcm_to_quat_nearest, dcm, quat)
 BATCH_1_1(ypr_to_dcm, qn_ypr_to_dcm_n, ypr, dcm)
 BATCH_1_1(dcm_to_ypr, qn_dcm_to_ypr_n, dcm, ypr)
-LOOP_2_1(quat_rate, qn_quat_rate, quat, vec3, quat)
+BATCH_2_1(quat_rate, qn_quat_rate_n, quat, vec3, quat)
 BATCH_2_1(multiply, qn_multiply_n, quat, quat, quat)
 BATCH_1_1(conjugate, qn_conjugate_n, quat, quat)
 BATCH_1_1(normalize, qn_normalize_n, quat, quat)
-LOOP_1_1(normalize_canonical, qn_normalize_canonical, quat, quat)
+BATCH_1_1(normalize_canonical, qn_normalize_canonical_n, quat, quat)
 BATCH_2_1(to_body, qn_to_body_n, quat, vec3, vec3)
 BATCH_2_1(to_ref, qn_to_ref_n, quat, vec3, vec3)
 BATCH_1_1(rotvec_to_quat, qn_rotvec_to_quat_n, vec3, quat)
 BATCH_1_1(quat_to_rotvec, qn_quat_to_rotvec_n, quat, vec3)
-LOOP_2_1(angle_between, qn_angle_between, quat, quat, real)
-LOOP_3_1(slerp, qn_slerp, quat, quat, real, quat)
-LOOP_2_1(body_rate, qn_body_rate, quat, quat, vec3)
+BATCH_2_1(angle_between, qn_angle_between_n, quat, quat, real)
+BATCH_3_1(slerp, qn_slerp_n, quat, quat, real, quat)
+BATCH_2_1(body_rate, qn_body_rate_n, quat, quat, vec3)
 BATCH_3_1(propagate, qn_propagate_n, quat, vec3, real, quat)
-LOOP_3_1(propagate_rk4, qn_propagate_rk4, quat, vec3, real, quat)
+BATCH_3_1(propagate_rk4, qn_propagate_rk4_n, quat, vec3, real, quat)
 BATCH_1_1(quat_to_mrp, qn_quat_to_mrp_n, quat, vec3)
 BATCH_1_1(mrp_to_quat, qn_mrp_to_quat_n, vec3, quat)
 BATCH_1_1(quat_to_gibbs, qn_quat_to_gibbs_n, quat, vec3)
@@ -567,6 +594,7 @@ LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 #define TYPES4 {NPY_FLOAT, NPY_FLOAT, NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
 /* times stay double in the float loop */
 #define TYPES_SERIES {NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
+#define TYPES_RESAMPLE {NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE}
 
 typedef struct {
     const char *name;
@@ -599,7 +627,7 @@ static gufunc_spec specs[] = {
     {"to_ref", LOOPS(to_ref), TYPES3, 2, 1, "(4),(3)->(3)", 0},
     {"rotvec_to_quat", LOOPS(rotvec_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
     {"quat_to_rotvec", LOOPS(quat_to_rotvec), TYPES2, 1, 1, "(4)->(3)", 1u << 1},
-    {"angle_between", LOOPS(angle_between), TYPES3, 2, 1, "(4),(4)->()", 0},
+    {"angle_between", LOOPS(angle_between), TYPES3, 2, 1, "(4),(4)->()", 1u << 2},
     {"slerp", LOOPS(slerp), TYPES4, 3, 1, "(4),(4),()->(4)", 0},
     {"mean", LOOPS(mean), TYPES3, 2, 1, "(n,4),(n)->(4)", 0},
     {"align", LOOPS(align), TYPES4, 3, 1, "(n,3),(n,3),(n)->(4)", 0},
@@ -607,6 +635,7 @@ static gufunc_spec specs[] = {
     {"propagate", LOOPS(propagate), TYPES4, 3, 1, "(4),(3),()->(4)", 0},
     {"propagate_rk4", LOOPS(propagate_rk4), TYPES4, 3, 1, "(4),(3),()->(4)", 0},
     {"integrate_rk4", LOOPS(integrate_rk4), TYPES_SERIES, 3, 1, "(4),(n,3),(n)->(n,4)", 0},
+    {"resample", LOOPS(resample), TYPES_RESAMPLE, 3, 1, "(n,4),(n),(m)->(m,4)", 0},
     {"apply_delta_theta", LOOPS(apply_delta_theta), TYPES3, 2, 1, "(4),(n,3)->(n,4)", 0},
     {"apply_delta_theta_plain", LOOPS(apply_delta_theta_plain), TYPES3, 2, 1, "(4),(n,3)->(n,4)",
      0},
