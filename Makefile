@@ -50,40 +50,54 @@ demo: venv
 
 test: test-c fuzz test-py
 
-# The C core alone, strict C99, under AddressSanitizer and UndefinedBehaviorSanitizer.
-$(BUILD)/test_attitude: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
+# The C core alone, strict C99, under AddressSanitizer and UndefinedBehaviorSanitizer: the
+# core compiled once for each build of the tests (with every vector backend of the build; with
+# AVX2 alone, for the same tests where the CPU has AVX-512 too (QN_NO_AVX512); the portable
+# loops alone (QN_NO_SIMD); under TSan), each linked into the tests that use it.
+CORE_DEPS := $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/attitude.o: $(CORE_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include -c c/src/attitude/attitude.c -o $@
 
-$(BUILD)/test_vn: c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
+$(BUILD)/attitude_avx2.o: $(CORE_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/vn/test_vn.c $(VN_SRC) c/src/attitude/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include -c c/src/attitude/attitude.c -o $@
 
-# the same tests on AVX2 where the CPU has AVX-512 too (QN_NO_AVX512) and on the portable
-# loops alone (QN_NO_SIMD, for the line scan of test_vn too); then the accuracy of atan2, sin
-# and cos on one lane (the single-value functions') and on every vector backend of the build
-$(BUILD)/test_attitude_avx2: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/attitude_scalar.o: $(CORE_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_AVX512 -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include -c c/src/attitude/attitude.c -o $@
 
-$(BUILD)/test_attitude_scalar: c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
+$(BUILD)/attitude_tsan.o: $(CORE_DEPS)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm -o $@
+	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include -c c/src/attitude/attitude.c -o $@
 
-$(BUILD)/test_vn_portable: c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(CORE_SRC) $(CORE_HDR) $(VN_DEPS)
-	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include c/tests/vn/test_vn.c $(VN_SRC) c/src/attitude/attitude.c -lm -o $@
+ATTITUDE_TEST := c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/attitude/*.h)
+$(BUILD)/test_attitude: $(ATTITUDE_TEST) $(BUILD)/attitude.o
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude.o -lm -o $@
+
+$(BUILD)/test_attitude_avx2: $(ATTITUDE_TEST) $(BUILD)/attitude_avx2.o
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude_avx2.o -lm -o $@
+
+$(BUILD)/test_attitude_scalar: $(ATTITUDE_TEST) $(BUILD)/attitude_scalar.o
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude_scalar.o -lm -o $@
+
+# the protocol's tests, also on the portable line scan (QN_NO_SIMD)
+VN_TEST := c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(VN_DEPS)
+$(BUILD)/test_vn: $(VN_TEST) $(BUILD)/attitude.o
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(VN_SRC) $(BUILD)/attitude.o -lm -o $@
+
+$(BUILD)/test_vn_portable: $(VN_TEST) $(BUILD)/attitude_scalar.o
+	$(CC) $(CSTRICT) $(CSAN) -DQN_NO_SIMD -Ic/include $< $(VN_SRC) $(BUILD)/attitude_scalar.o -lm -o $@
 
 # the core on several threads at once, under ASan/UBSan and under TSan (which cannot be
 # combined with ASan): the core has no global state, so TSan must find no race
-THREADS_TEST_SRC := c/tests/threads/test_threads.c $(VN_SRC) c/src/attitude/attitude.c
-$(BUILD)/test_threads: $(THREADS_TEST_SRC) c/tests/check.h $(CORE_HDR) $(VN_DEPS)
-	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include $(THREADS_TEST_SRC) -lm -pthread -o $@
+THREADS_TEST := c/tests/threads/test_threads.c c/tests/check.h $(VN_DEPS)
+$(BUILD)/test_threads: $(THREADS_TEST) $(BUILD)/attitude.o
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(VN_SRC) $(BUILD)/attitude.o -lm -pthread -o $@
 
-$(BUILD)/test_threads_tsan: $(THREADS_TEST_SRC) c/tests/check.h $(CORE_HDR) $(VN_DEPS)
-	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include $(THREADS_TEST_SRC) -lm -pthread -o $@
+$(BUILD)/test_threads_tsan: $(THREADS_TEST) $(BUILD)/attitude_tsan.o
+	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include $< $(VN_SRC) $(BUILD)/attitude_tsan.o \
+	    -lm -pthread -o $@
 
 $(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
@@ -103,13 +117,18 @@ test-neon:
 	    $(QEMU_AARCH64) $(BUILD)/test_elementary_neon tests/reference/data; \
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
-test-c: $(BUILD)/test_attitude $(BUILD)/test_attitude_avx2 $(BUILD)/test_attitude_scalar \
-        $(BUILD)/test_elementary $(BUILD)/test_vn $(BUILD)/test_vn_portable \
-        $(BUILD)/test_threads $(BUILD)/test_threads_tsan test-neon
+# built two at a time: under the sanitizers the core takes a minute or two to compile
+C_TESTS := $(addprefix $(BUILD)/,test_attitude test_attitude_avx2 test_attitude_scalar \
+    test_elementary test_vn test_vn_portable test_threads test_threads_tsan)
+test-c:
+	@$(MAKE) --no-print-directory -j2 $(C_TESTS)
+	@$(MAKE) --no-print-directory test-neon
 	$(BUILD)/test_attitude tests/reference/data
 	$(BUILD)/test_threads
 	$(BUILD)/test_threads_tsan | tail -1
-	$(BUILD)/test_attitude_avx2 tests/reference/data | tail -1
+	@if grep -qw avx512f /proc/cpuinfo 2>/dev/null; then \
+	    $(BUILD)/test_attitude_avx2 tests/reference/data | tail -1; \
+	else echo "test_attitude_avx2: built; not run, as this CPU has no AVX-512 (test_attitude ran AVX2)"; fi
 	$(BUILD)/test_attitude_scalar tests/reference/data | tail -1
 	$(BUILD)/test_elementary tests/reference/data
 	@if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then $(BUILD)/test_vn "$(QUATNAV_VECTORNAV_DATA)" && \

@@ -31,13 +31,13 @@
 #undef QN_V_FIX_OUT
 #undef QN_V_AT
 #undef QN_V_TAIL_N
-#undef QN_V_TAIL
-#undef QN_V_TAIL4
+#undef QN_V_IN
+#undef QN_V_PAD
+#undef QN_V_OUT
 #undef QN_V_DRIVER1
 #undef QN_V_DRIVER2
-#undef QN_V_DRIVER21
 #undef QN_V_DRIVER12
-#undef QN_V_DRIVER31
+#undef QN_V_DRIVER3
 /* kernels_euler.h */
 #undef QN_V_NEG
 #undef QN_V_DRIVER_AXES

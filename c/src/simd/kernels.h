@@ -217,8 +217,10 @@ QN_VFN void QN_V(rotate_block)(const QN_REAL *qin, const QN_REAL *vin, QN_REAL *
     QN_V_FIX_OUT(QN_VEC3, out);
 }
 
-/* ---- drivers: whole blocks in place, the rest through a buffer padded with
- * copies of the last element (so the tail runs the same code) ------------- */
+/* ---- drivers: blocks of QN_W elements in place, the last, partial one through a buffer
+ * padded with copies of its last element (so the tail runs the same code); one call of the
+ * kernel, so that it is inlined once. Inputs and outputs of NA, NB, ... reals an element.
+ * -------------------------------------------------------------------------------------- */
 
 #define QN_V_TAIL_N(src, dst, i, n, k, N)                                                     \
     do {                                                                                       \
@@ -226,8 +228,14 @@ QN_VFN void QN_V(rotate_block)(const QN_REAL *qin, const QN_REAL *vin, QN_REAL *
         for (j_ = 0; j_ < (size_t)(N); j_++)                                                   \
             (dst)[(k) * (N) + j_] = (src)[e_ * (N) + j_];                                       \
     } while (0)
-#define QN_V_TAIL(src, dst, i, n, k) QN_V_TAIL_N(src, dst, i, n, k, NI)
-#define QN_V_TAIL4(src, dst, i, n, k) QN_V_TAIL_N(src, dst, i, n, k, 4)
+/* the block of input x at element i: in place, or padded into tx */
+#define QN_V_IN(x, tx, N) (tail ? tx : (x) + i * (N))
+#define QN_V_PAD(x, tx, N)                                                                     \
+    for (k = 0; k < QN_W; k++)                                                                 \
+    QN_V_TAIL_N(x, tx, i, n, k, N)
+#define QN_V_OUT(x, tx, N)                                                                     \
+    if (tail)                                                                                  \
+    QN_V(copy_out)((x) + i * (N), tx, (n - i) * (N))
 
 QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
 {
@@ -236,20 +244,68 @@ QN_VFN void QN_V(copy_out)(QN_REAL *dst, const QN_REAL *src, size_t count)
         dst[j] = src[j];
 }
 
-/* one input of NI reals, one output of NO reals per element */
-#define QN_V_DRIVER1(NAME, BLOCK, NI_, NO_)                                                   \
-    QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *out, size_t n)                       \
+#define QN_V_DRIVER1(NAME, BLOCK, NA, NO)                                                     \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, QN_REAL *out, size_t n)                        \
     {                                                                                          \
-        enum { NI = NI_, NO = NO_ };                                                           \
-        QN_REAL tin[QN_W * NI], tout[QN_W * NO];                                               \
+        QN_REAL ta[QN_W * (NA)], tout[QN_W * (NO)];                                            \
         size_t i, k;                                                                           \
-        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
-            BLOCK(in + i * NI, out + i * NO);                                                  \
-        if (i < n) {                                                                           \
-            for (k = 0; k < QN_W; k++)                                                         \
-                QN_V_TAIL(in, tin, i, n, k);                                                   \
-            BLOCK(tin, tout);                                                                  \
-            QN_V(copy_out)(out + i * NO, tout, (n - i) * NO);                                  \
+        for (i = 0; i < n; i += QN_W) {                                                        \
+            const int tail = i + QN_W > n;                                                     \
+            if (tail)                                                                          \
+                QN_V_PAD(a, ta, NA);                                                           \
+            BLOCK(QN_V_IN(a, ta, NA), QN_V_IN(out, tout, NO));                                 \
+            QN_V_OUT(out, tout, NO);                                                           \
+        }                                                                                      \
+    }
+
+#define QN_V_DRIVER2(NAME, BLOCK, NA, NB, NO)                                                 \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
+    {                                                                                          \
+        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tout[QN_W * (NO)];                           \
+        size_t i, k;                                                                           \
+        for (i = 0; i < n; i += QN_W) {                                                        \
+            const int tail = i + QN_W > n;                                                     \
+            if (tail) {                                                                        \
+                QN_V_PAD(a, ta, NA);                                                           \
+                QN_V_PAD(b, tb, NB);                                                           \
+            }                                                                                  \
+            BLOCK(QN_V_IN(a, ta, NA), QN_V_IN(b, tb, NB), QN_V_IN(out, tout, NO));             \
+            QN_V_OUT(out, tout, NO);                                                           \
+        }                                                                                      \
+    }
+
+/* one input, two outputs */
+#define QN_V_DRIVER12(NAME, BLOCK, NA, NO, NP)                                                 \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, QN_REAL *o, QN_REAL *p, size_t n)              \
+    {                                                                                          \
+        QN_REAL ta[QN_W * (NA)], to[QN_W * (NO)], tp[QN_W * (NP)];                             \
+        size_t i, k;                                                                           \
+        for (i = 0; i < n; i += QN_W) {                                                        \
+            const int tail = i + QN_W > n;                                                     \
+            if (tail)                                                                          \
+                QN_V_PAD(a, ta, NA);                                                           \
+            BLOCK(QN_V_IN(a, ta, NA), QN_V_IN(o, to, NO), QN_V_IN(p, tp, NP));                 \
+            QN_V_OUT(o, to, NO);                                                               \
+            QN_V_OUT(p, tp, NP);                                                               \
+        }                                                                                      \
+    }
+
+#define QN_V_DRIVER3(NAME, BLOCK, NA, NB, NC, NO)                                              \
+    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, const QN_REAL *c,            \
+                              QN_REAL *out, size_t n)                                          \
+    {                                                                                          \
+        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tc[QN_W * (NC)], tout[QN_W * (NO)];          \
+        size_t i, k;                                                                           \
+        for (i = 0; i < n; i += QN_W) {                                                        \
+            const int tail = i + QN_W > n;                                                     \
+            if (tail) {                                                                        \
+                QN_V_PAD(a, ta, NA);                                                           \
+                QN_V_PAD(b, tb, NB);                                                           \
+                QN_V_PAD(c, tc, NC);                                                           \
+            }                                                                                  \
+            BLOCK(QN_V_IN(a, ta, NA), QN_V_IN(b, tb, NB), QN_V_IN(c, tc, NC),                  \
+                  QN_V_IN(out, tout, NO));                                                     \
+            QN_V_OUT(out, tout, NO);                                                           \
         }                                                                                      \
     }
 
@@ -257,25 +313,6 @@ QN_V_DRIVER1(quat_to_dcm_n, QN_V(quat_to_dcm_block), 4, 9)
 QN_V_DRIVER1(dcm_to_quat_n, QN_V(dcm_to_quat_block), 9, 4)
 QN_V_DRIVER1(normalize_n, QN_V(normalize_block), 4, 4)
 QN_V_DRIVER1(conjugate_n, QN_V(conjugate_block), 4, 4)
-
-/* two inputs of 4 and NI reals, an output of NO reals per element */
-#define QN_V_DRIVER2(NAME, BLOCK, NI_, NO_)                                                   \
-    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
-    {                                                                                          \
-        enum { NI = NI_, NO = NO_ };                                                           \
-        QN_REAL ta[QN_W * 4], tb[QN_W * NI], tout[QN_W * NO];                                  \
-        size_t i, k;                                                                           \
-        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
-            BLOCK(a + i * 4, b + i * NI, out + i * NO);                                        \
-        if (i < n) {                                                                           \
-            for (k = 0; k < QN_W; k++) {                                                       \
-                QN_V_TAIL(b, tb, i, n, k);                                                     \
-                QN_V_TAIL4(a, ta, i, n, k);                                                    \
-            }                                                                                  \
-            BLOCK(ta, tb, tout);                                                               \
-            QN_V(copy_out)(out + i * NO, tout, (n - i) * NO);                                  \
-        }                                                                                      \
-    }
 
 QN_VFN void QN_V(to_body_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
 {
@@ -287,67 +324,9 @@ QN_VFN void QN_V(to_ref_block)(const QN_REAL *q, const QN_REAL *v, QN_REAL *out)
     QN_V(rotate_block)(q, v, out, 0);
 }
 
-QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4)
-QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 3, 3)
-QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 3, 3)
-
-/* inputs and outputs of any number of reals (as QN_V_DRIVER1: whole blocks in place, the
- * tail padded with copies of the last element) */
-
-/* two inputs of NA and NB reals, an output of NO reals per element */
-#define QN_V_DRIVER21(NAME, BLOCK, NA, NB, NO)                                                 \
-    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, QN_REAL *out, size_t n)      \
-    {                                                                                          \
-        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tout[QN_W * (NO)];                           \
-        size_t i, k;                                                                           \
-        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
-            BLOCK(a + i * (NA), b + i * (NB), out + i * (NO));                                 \
-        if (i < n) {                                                                           \
-            for (k = 0; k < QN_W; k++) {                                                       \
-                QN_V_TAIL_N(a, ta, i, n, k, NA);                                               \
-                QN_V_TAIL_N(b, tb, i, n, k, NB);                                               \
-            }                                                                                  \
-            BLOCK(ta, tb, tout);                                                               \
-            QN_V(copy_out)(out + i * (NO), tout, (n - i) * (NO));                              \
-        }                                                                                      \
-    }
-
-/* one input of NI reals, two outputs of NO and NP reals per element */
-#define QN_V_DRIVER12(NAME, BLOCK, NI, NO, NP)                                                 \
-    QN_VENTRY void QN_V(NAME)(const QN_REAL *in, QN_REAL *o, QN_REAL *p, size_t n)             \
-    {                                                                                          \
-        QN_REAL tin[QN_W * (NI)], to[QN_W * (NO)], tp[QN_W * (NP)];                            \
-        size_t i, k;                                                                           \
-        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
-            BLOCK(in + i * (NI), o + i * (NO), p + i * (NP));                                  \
-        if (i < n) {                                                                           \
-            for (k = 0; k < QN_W; k++)                                                         \
-                QN_V_TAIL_N(in, tin, i, n, k, NI);                                             \
-            BLOCK(tin, to, tp);                                                                \
-            QN_V(copy_out)(o + i * (NO), to, (n - i) * (NO));                                  \
-            QN_V(copy_out)(p + i * (NP), tp, (n - i) * (NP));                                  \
-        }                                                                                      \
-    }
-
-/* three inputs of NA, NB and NC reals, an output of NO reals per element */
-#define QN_V_DRIVER31(NAME, BLOCK, NA, NB, NC, NO)                                             \
-    QN_VENTRY void QN_V(NAME)(const QN_REAL *a, const QN_REAL *b, const QN_REAL *c,            \
-                              QN_REAL *out, size_t n)                                          \
-    {                                                                                          \
-        QN_REAL ta[QN_W * (NA)], tb[QN_W * (NB)], tc[QN_W * (NC)], tout[QN_W * (NO)];          \
-        size_t i, k;                                                                           \
-        for (i = 0; i + QN_W <= n; i += QN_W)                                                  \
-            BLOCK(a + i * (NA), b + i * (NB), c + i * (NC), out + i * (NO));                   \
-        if (i < n) {                                                                           \
-            for (k = 0; k < QN_W; k++) {                                                       \
-                QN_V_TAIL_N(a, ta, i, n, k, NA);                                               \
-                QN_V_TAIL_N(b, tb, i, n, k, NB);                                               \
-                QN_V_TAIL_N(c, tc, i, n, k, NC);                                               \
-            }                                                                                  \
-            BLOCK(ta, tb, tc, tout);                                                           \
-            QN_V(copy_out)(out + i * (NO), tout, (n - i) * (NO));                              \
-        }                                                                                      \
-    }
+QN_V_DRIVER2(multiply_n, QN_V(multiply_block), 4, 4, 4)
+QN_V_DRIVER2(to_body_n, QN_V(to_body_block), 4, 3, 3)
+QN_V_DRIVER2(to_ref_n, QN_V(to_ref_block), 4, 3, 3)
 
 /* the families of kernels, after the drivers, which they use */
 #include "kernels_vectors.h"

@@ -188,8 +188,7 @@ QN_V_DRIVER1(dcm_to_ypr_n, QN_V(dcm_to_ypr_block), 9, 3)
 
 /* The Euler kernels over n elements for the intrinsic axes i-j-k, inlined with constant
  * axes, and the entry that picks one of the 12 axis triples (the caller has checked them:
- * qn_seq_intrinsic). QN_V_DRIVER1's loop, but with the one call of the kernel for the
- * whole blocks and the padded tail alike: 24 instances of it per precision are enough code */
+ * qn_seq_intrinsic), in QN_V_DRIVER1's loop with the axes passed on */
 #define QN_V_DRIVER_AXES(NAME, BLOCK, NI_, NO_)                                               \
     QN_VFN void QN_V(NAME##_axes)(const QN_REAL *in, QN_REAL *out, size_t n, int i, int j,     \
                                   int k, int ext)                                              \
@@ -201,7 +200,7 @@ QN_V_DRIVER1(dcm_to_ypr_n, QN_V(dcm_to_ypr_block), 9, 3)
             const int tail = e + QN_W > n;                                                     \
             if (tail)                                                                          \
                 for (l = 0; l < QN_W; l++)                                                     \
-                    QN_V_TAIL(in, tin, e, n, l);                                               \
+                    QN_V_TAIL_N(in, tin, e, n, l, NI);                                         \
             BLOCK(tail ? tin : in + e * NI, tail ? tout : out + e * NO, i, j, k, ext);         \
             if (tail)                                                                          \
                 QN_V(copy_out)(out + e * NO, tout, (n - e) * NO);                              \

@@ -223,8 +223,8 @@ QN_VFN void QN_V(normalize_canonical_block)(const QN_REAL *in, QN_REAL *out)
 }
 
 QN_V_DRIVER1(normalize_canonical_n, QN_V(normalize_canonical_block), 4, 4)
-QN_V_DRIVER2(quat_rate_n, QN_V(quat_rate_block), 3, 4)
-QN_V_DRIVER2(body_rate_n, QN_V(body_rate_block), 4, 3)
-QN_V_DRIVER2(angle_between_n, QN_V(angle_between_block), 4, 1)
-QN_V_DRIVER31(slerp_n, QN_V(slerp_block), 4, 4, 1, 4)
-QN_V_DRIVER31(propagate_rk4_n, QN_V(propagate_rk4_block), 4, 3, 1, 4)
+QN_V_DRIVER2(quat_rate_n, QN_V(quat_rate_block), 4, 3, 4)
+QN_V_DRIVER2(body_rate_n, QN_V(body_rate_block), 4, 4, 3)
+QN_V_DRIVER2(angle_between_n, QN_V(angle_between_block), 4, 4, 1)
+QN_V_DRIVER3(slerp_n, QN_V(slerp_block), 4, 4, 1, 4)
+QN_V_DRIVER3(propagate_rk4_n, QN_V(propagate_rk4_block), 4, 3, 1, 4)

@@ -203,7 +203,7 @@ QN_VFN void QN_V(propagate_block)(const QN_REAL *qin, const QN_REAL *win, const 
     QN_V_FIX_OUT(QN_QUAT, out);
 }
 
-QN_V_DRIVER21(axis_angle_to_quat_n, QN_V(axis_angle_to_quat_block), 3, 1, 4)
+QN_V_DRIVER2(axis_angle_to_quat_n, QN_V(axis_angle_to_quat_block), 3, 1, 4)
 QN_V_DRIVER12(quat_to_axis_angle_n, QN_V(quat_to_axis_angle_block), 4, 3, 1)
 QN_V_DRIVER1(rotvec_to_quat_n, QN_V(rotvec_to_quat_block), 3, 4)
 QN_V_DRIVER1(quat_to_rotvec_n, QN_V(quat_to_rotvec_block), 4, 3)
@@ -211,4 +211,4 @@ QN_V_DRIVER1(quat_to_mrp_n, QN_V(quat_to_mrp_block), 4, 3)
 QN_V_DRIVER1(mrp_to_quat_n, QN_V(mrp_to_quat_block), 3, 4)
 QN_V_DRIVER1(quat_to_gibbs_n, QN_V(quat_to_gibbs_block), 4, 3)
 QN_V_DRIVER1(gibbs_to_quat_n, QN_V(gibbs_to_quat_block), 3, 4)
-QN_V_DRIVER31(propagate_n, QN_V(propagate_block), 4, 3, 1, 4)
+QN_V_DRIVER3(propagate_n, QN_V(propagate_block), 4, 3, 1, 4)
