@@ -84,23 +84,31 @@ QN_VFN void QN_V(quat_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
     QN_V_FIX_OUT(QN_DCM, out);
 }
 
+/* a block of DCMs, row by row; returns the lanes that dcm_valid rejects (det(C) not
+ * positive and finite) as a bit mask */
+QN_VFN int QN_V(load_dcm)(const QN_REAL *in, VR *m00, VR *m01, VR *m02, VR *m10, VR *m11,
+                          VR *m12, VR *m20, VR *m21, VR *m22)
+{
+    VR det;
+    QN_V(load3)(in, 9, m00, m01, m02);
+    QN_V(load3)(in + 3, 9, m10, m11, m12);
+    QN_V(load3)(in + 6, 9, m20, m21, m22);
+    det = V_ADD(V_SUB(V_MUL(*m00, V_SUB(V_MUL(*m11, *m22), V_MUL(*m12, *m21))),
+                      V_MUL(*m01, V_SUB(V_MUL(*m10, *m22), V_MUL(*m12, *m20)))),
+                V_MUL(*m02, V_SUB(V_MUL(*m10, *m21), V_MUL(*m11, *m20))));
+    return M_BITS(M_AND(V_GT(det, QN_VC(0)), V_LE(det, QN_VC(QN_REAL_MAX)))) ^ M_ALL_BITS;
+}
+
 /* mirrors qn_dcm_to_quat (largest pivot: Shepperd 1978, Markley 2008) and unit_positive */
 QN_VFN void QN_V(dcm_to_quat_block)(const QN_REAL *in, QN_REAL *out)
 {
     const VR one = QN_VC(1);
-    VR m00, m01, m02, m10, m11, m12, m20, m21, m22, det, tr, d0, d1, d2, s0, s1, s2;
+    VR m00, m01, m02, m10, m11, m12, m20, m21, m22, tr, d0, d1, d2, s0, s1, s2;
     VR tw, tx, ty, tz, best, vx, vy, vz, vw, k;
     VM more;
     QN_QUAT fix[QN_W];
     int slow, l;
-    QN_V(load3)(in, 9, &m00, &m01, &m02);
-    QN_V(load3)(in + 3, 9, &m10, &m11, &m12);
-    QN_V(load3)(in + 6, 9, &m20, &m21, &m22);
-    /* dcm_valid: det(C) positive and finite */
-    det = V_ADD(V_SUB(V_MUL(m00, V_SUB(V_MUL(m11, m22), V_MUL(m12, m21))),
-                      V_MUL(m01, V_SUB(V_MUL(m10, m22), V_MUL(m12, m20)))),
-                V_MUL(m02, V_SUB(V_MUL(m10, m21), V_MUL(m11, m20))));
-    slow = M_BITS(M_AND(V_GT(det, QN_VC(0)), V_LE(det, QN_VC(QN_REAL_MAX)))) ^ M_ALL_BITS;
+    slow = QN_V(load_dcm)(in, &m00, &m01, &m02, &m10, &m11, &m12, &m20, &m21, &m22);
     QN_V_FIX_IN(QN_S(qn_dcm_to_quat)(QN_V_AT(QN_DCM, in)));
     tr = V_ADD(V_ADD(m00, m11), m22);
     d0 = V_SUB(m12, m21);

@@ -150,18 +150,11 @@ QN_VFN void QN_V(ypr_to_dcm_block)(const QN_REAL *in, QN_REAL *out)
  * x + (-y) is x - y and (-x) y is -(x y), exactly. */
 QN_VFN void QN_V(dcm_to_ypr_block)(const QN_REAL *in, QN_REAL *out)
 {
-    VR m00, m01, m02, m10, m11, m12, m20, m21, m22, det, re, im, yaw;
+    VR m00, m01, m02, m10, m11, m12, m20, m21, m22, re, im, yaw;
     VM pos, le;
     QN_YPR fix[QN_W];
     int slow, l;
-    QN_V(load3)(in, 9, &m00, &m01, &m02);
-    QN_V(load3)(in + 3, 9, &m10, &m11, &m12);
-    QN_V(load3)(in + 6, 9, &m20, &m21, &m22);
-    /* dcm_valid: det(C) positive and finite */
-    det = V_ADD(V_SUB(V_MUL(m00, V_SUB(V_MUL(m11, m22), V_MUL(m12, m21))),
-                      V_MUL(m01, V_SUB(V_MUL(m10, m22), V_MUL(m12, m20)))),
-                V_MUL(m02, V_SUB(V_MUL(m10, m21), V_MUL(m11, m20))));
-    slow = (M_BITS(M_AND(V_GT(det, QN_VC(0)), V_LE(det, QN_VC(QN_REAL_MAX)))) ^ M_ALL_BITS) |
+    slow = QN_V(load_dcm)(in, &m00, &m01, &m02, &m10, &m11, &m12, &m20, &m21, &m22) |
            M_BITS(M_AND(V_EQ(m00, QN_VC(0)), V_EQ(m01, QN_VC(0))));
     QN_V_FIX_IN(QN_S(qn_dcm_to_ypr)(QN_V_AT(QN_DCM, in)));
     yaw = QN_V(arg)(m01, m00, 0);

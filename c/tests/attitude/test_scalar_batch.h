@@ -536,18 +536,7 @@ static const char *const QN_S(sbv_names)[] = {
 static long QN_S(sbv_mismatch)[SBV_FUNCTIONS];
 
 #define SBV_COMPARE(K, T, batch, single, n)                                                   \
-    do {                                                                                       \
-        static T got_[SB_CHUNK];                                                               \
-        size_t i_;                                                                             \
-        batch;                                                                                 \
-        for (i_ = 0; i_ < (n); i_++) {                                                         \
-            T one_ = single;                                                                   \
-            if (memcmp(&one_, &got_[i_], sizeof one_) != 0 && QN_S(sbv_mismatch)[K]++ < 3)    \
-                fprintf(stderr, "  %s (%s) element %lu: batch and single value differ\n",      \
-                        QN_S(sbv_names)[K], sizeof(QN_REAL) == 8 ? "double" : "float",         \
-                        (unsigned long)i_);                                                    \
-        }                                                                                      \
-    } while (0)
+    SB_COMPARE_IN(QN_S(sbv_names), QN_S(sbv_mismatch), K, T, batch, single, n)
 
 /* quat_to_axis_angle_n's two arrays as the single-value function's structures */
 static void QN_S(sbv_axis_angle_n)(const SB_QUAT *q, QN_AXIS_ANGLE_T *out, size_t n)
