@@ -300,6 +300,26 @@ def test_ros_named_attitudes() -> None:
     assert np.allclose(interop.ros_ypr(interop.ned_frd_to_enu_flu(east)), 0, atol=1e-15)
 
 
+def test_ros_body_vectors_frd_to_flu(rng: np.random.Generator, random_quats: Callable) -> None:
+    """frd_to_flu is FLU_FROM_FRD @ v, exactly, its own inverse, and the body half of
+    ned_frd_to_enu_flu: a body vector taken into the world frame is the same vector in
+    ENU whichever frames it went through."""
+    v = rng.normal(0, 3, (N, 3))
+    flu = interop.frd_to_flu(v)
+    np.testing.assert_array_equal(flu, v @ FLU_FROM_FRD.T)
+    np.testing.assert_array_equal(interop.frd_to_flu(flu), v)
+    q = random_quats(N)
+    in_enu = qn.to_ref(interop.ned_frd_to_enu_flu(q), flu)
+    assert np.max(np.abs(in_enu - qn.to_ref(q, v) @ ENU_FROM_NED.T)) <= 1e-13
+    assert interop.frd_to_flu(v.astype(np.float32)).dtype == np.float32
+    assert interop.frd_to_flu([1, 2, 3]).tolist() == [1.0, -2.0, -3.0]
+    out = np.empty((N, 3))
+    assert interop.frd_to_flu(v, out=out) is out
+    np.testing.assert_array_equal(out, flu)
+    with pytest.raises(ValueError, match="shape"):
+        interop.frd_to_flu(np.zeros((2, 4)))
+
+
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_ros_dtype_and_shapes(dtype: type, random_quats: Callable) -> None:
     q = random_quats(24).reshape(2, 3, 4, 4)

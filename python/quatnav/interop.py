@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "enu_flu_to_ned_frd",
+    "frd_to_flu",
     "from_scalar_first",
     "from_scipy",
     "ned_frd_to_enu_flu",
@@ -39,6 +40,9 @@ __all__ = [
 ]
 
 _S = float(np.sqrt(0.5))
+#: FLU components of a body vector from its FRD components (and back): a half turn about
+#: the forward axis keeps x and flips y and z.
+_FLU_FROM_FRD = np.array([1.0, -1.0, -1.0])
 # Both frame changes are half turns, written as quatnav quaternions ("B relative to A").
 # The signs are chosen so that the conversion is [x + y, x - y, w - z, w + z] / sqrt(2):
 # the identity (nose north, level) becomes [0, 0, sin 45°, cos 45°], w > 0.
@@ -409,3 +413,47 @@ def ros_ypr(q_ros: ArrayLike, degrees: bool = False, out: Array | None = None) -
     array([ 60., -10.,   5.])
     """
     return quat_to_ypr(q_ros, degrees=degrees, out=out)
+
+
+def frd_to_flu(v_frd: ArrayLike, out: Array | None = None) -> Array:
+    """Body vectors from forward-right-down (VectorNav) to forward-left-up axes (ROS).
+
+    Parameters
+    ----------
+    v_frd : array_like, shape (..., 3)
+        Vectors in a VectorNav sensor's body axes (x forward, y right, z down): body
+        rates, accelerations, magnetic fields, in any unit.
+    out : ndarray, shape (..., 3), optional
+        Where to write the result.
+
+    Returns
+    -------
+    v_flu : ndarray, shape (..., 3)
+        The same vectors in REP 103 body axes (``base_link``: x forward, y left, z up),
+        ``[x, -y, -z]``, in the same unit. Sign changes only, so exact; float32 stays
+        float32, other inputs become float64.
+
+    Notes
+    -----
+    FLU and FRD differ by half a turn about the forward axis, so the map is its own
+    inverse: ``frd_to_flu(frd_to_flu(v)) == v``. It is the body-frame half of
+    `ned_frd_to_enu_flu`: ``to_ref(ned_frd_to_enu_flu(q), frd_to_flu(v))`` is the ENU
+    form of the NED vector ``to_ref(q, v)``. A body rate keeps its meaning under the
+    map (both frames are right-handed): a rate about FRD's down axis is minus the same
+    rate about FLU's up axis.
+
+    Examples
+    --------
+    A sensor at rest, nearly level: its accelerometer reads the reaction to gravity,
+    up, which is -z in FRD and +z in FLU (as ``sensor_msgs/Imu`` expects it):
+
+    >>> from quatnav import interop
+    >>> interop.frd_to_flu([0.12, -0.05, -9.81])
+    array([0.12, 0.05, 9.81])
+    """
+    arr = np.asarray(v_frd)
+    if not np.issubdtype(arr.dtype, np.floating):
+        arr = arr.astype(np.float64)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(f"expected vectors of shape (..., 3), got shape {arr.shape}")
+    return np.multiply(arr, _FLU_FROM_FRD.astype(arr.dtype), out=out)
