@@ -67,6 +67,7 @@ py.install_sources(
   'python/quatnav/_convert.py',
   'python/quatnav/dask.py',
   'python/quatnav/simulate.py',
+  'python/quatnav/ros.py',
   'python/quatnav/py.typed',
   subdir: 'quatnav',
 )

@@ -883,11 +883,11 @@ def test_every_output_error_names_its_cause(
     [
         (
             ["convert", "{log}", "-o", "{tmp}/x.xlsx"],
-            "unknown output type '.xlsx': use .csv, .npz or .parquet",
+            "unknown output type '.xlsx': use .csv, .npz, .parquet or .mcap",
         ),
         (
             ["convert", "{log}", "-o", "{tmp}/x"],
-            "unknown output type '(none)': use .csv, .npz or .parquet",
+            "unknown output type '(none)': use .csv, .npz, .parquet or .mcap",
         ),
         (["plot", "{log}", "-o", "{tmp}/x.csv"], "unknown output type '.csv': use .avif, "),
         (

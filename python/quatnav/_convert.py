@@ -20,12 +20,16 @@ import tempfile
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import ExitStack
+from functools import partial
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from . import _attitude, vn
+
+if TYPE_CHECKING:
+    from .ros import BagSink
 
 __all__ = [
     "EVERY_FIELD",
@@ -90,6 +94,8 @@ class LogSummary(NamedTuple):
     rejected_runs: int | None  #: runs of bytes the parser rejected (the whole log)
     rejected_bytes: int | None  #: bytes in those runs
     error: str | None = None  #: why nothing was written
+    #: ROS 2 outputs (`quatnav.ros`): the topics written and where their stamps come from
+    ros: str | None = None
 
 
 def _own(records: np.ndarray, fields: Sequence[str]) -> np.ndarray | None:
@@ -626,7 +632,7 @@ class _Part:
     """The table of one kind as it is written: its columns, and whether they still are
     those of the whole log."""
 
-    def __init__(self, sink: Sink, fields: tuple[tuple[str, str], ...]) -> None:
+    def __init__(self, sink: Sink | BagSink, fields: tuple[tuple[str, str], ...]) -> None:
         self.sink, self.fields = sink, fields
         self.error: UsageError | None = None
 
@@ -641,11 +647,17 @@ def convert(
     progress: Callable[[int, int | None], None] | None = None,
     fields: str | None = None,
     batch_bytes: int | None = None,
+    rate: float | None = None,
 ) -> LogSummary:
     """Read one log, choose its message kind, write its `table`; raise `UsageError` on failure.
 
     ``fields="all"`` (`EVERY_FIELD`) writes every field of the kind too, and needs
     ``message``: which kind's fields are wanted is the user's to say.
+
+    An ``output`` ending in ``.mcap``, or in ``/`` (a rosbag2 folder), is written as
+    ROS 2 messages instead (`quatnav.ros.BagSink`, `quatnav.ros.imu_arrays`): there
+    ``outputs``, ``degrees`` and ``fields`` do not apply, and ``rate`` (Hz) stamps the
+    records that carry no time.
 
     The log is read and written ``batch_bytes`` at a time (`quatnav.vn.read_batches`), in
     one pass: the kind is chosen at the end, so each kind that could be chosen (each with
@@ -655,9 +667,20 @@ def convert(
     is written again from the start with the columns of the whole log. The output is the
     same for any ``batch_bytes``, and the same as that of the whole log at once.
     """
-    outputs = outputs_of(outputs, fields)
+    from . import ros
+
     out = Path(output)
-    Sink(out)  # an unknown output type is an error before the log is read
+    new_sink: Callable[[], Sink | BagSink]
+    if ros.is_ros_output(output):
+        if fields is not None or outputs:
+            raise UsageError("a ROS 2 output takes no outputs or fields: it writes Imu messages")
+        new_sink = partial(ros.BagSink, output, rate)
+    else:
+        if rate is not None:
+            raise UsageError("a sample rate applies to ROS 2 output (.mcap, FOLDER/) only")
+        outputs = outputs_of(outputs, fields)
+        new_sink = partial(Sink, out)
+    new_sink()  # an unknown output type, a missing library: errors before the log is read
     every_field = fields is not None
 
     def wanted(kind: str, records: np.ndarray) -> bool:
@@ -683,7 +706,7 @@ def convert(
                     continue
                 part = parts.get(kind)
                 if part is None:
-                    part = parts[kind] = _Part(stack.enter_context(Sink(out)), whole[kind])
+                    part = parts[kind] = _Part(stack.enter_context(new_sink()), whole[kind])
                 if part.error is None and part.fields == whole[kind]:
                     _write_part(part, records, outputs, degrees, every_field)
         if every_field and message is None:
@@ -692,7 +715,7 @@ def convert(
         kind = _choose(counts, attitude, message)
         part = parts[kind]
         if part.fields != whole[kind]:  # columns that grew: the kind again, whole
-            part = _Part(stack.enter_context(Sink(out)), whole[kind])
+            part = _Part(stack.enter_context(new_sink()), whole[kind])
             for batch in iter_log(path, allow_no_checksum, None, batch_bytes):
                 if kind in batch.messages:
                     _write_part(part, batch.messages[kind], outputs, degrees, every_field)
@@ -706,6 +729,7 @@ def convert(
         records=counts[kind],
         rejected_runs=rejected_runs,
         rejected_bytes=rejected_bytes,
+        ros=part.sink.summary() if isinstance(part.sink, ros.BagSink) else None,
     )
 
 
@@ -714,7 +738,10 @@ def _write_part(
 ) -> None:
     """The `table` of a batch's records of the part's kind, appended to it; a table that
     cannot be made (no angular rate for ``rate``) is the part's error, raised only if
-    its kind is the one chosen."""
+    its kind is the one chosen. A ROS 2 bag makes its messages of the records themselves."""
+    if not isinstance(part.sink, Sink):
+        part.sink.write_records(conform(records, part.fields), part.fields)
+        return
     try:
         cols = table(conform(records, part.fields), outputs, degrees, part.fields, every_field)
     except UsageError as e:

@@ -2,7 +2,8 @@
 
 ``quatnav info LOG`` summarizes a log (per kind: records, sample rate, time span,
 fields); ``quatnav convert LOG -o OUT`` writes its attitude as CSV, NPZ or Parquet
-(``--message KIND --fields all``: every field of a kind); ``quatnav plot LOG -o
+(``--message KIND --fields all``: every field of a kind), or as ROS 2 messages in MCAP
+or a rosbag2 folder (`quatnav.ros`); ``quatnav plot LOG -o
 OUT.png`` draws yaw, pitch, roll and the angular rates against time; ``quatnav
 simulate -o LOG`` writes a realistic recording. Every failure (an input that is no
 log, a log without usable records, an output that cannot be written, an argument that
@@ -25,7 +26,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from . import vn
+from . import ros, vn
 from ._convert import (
     OUTPUTS,
     RATE,
@@ -254,7 +255,7 @@ def cmd_convert(args: argparse.Namespace) -> None:
         return convert_live(args)
     if args.log is None:
         raise UsageError("give a LOG file, or --port for a live sensor")
-    outputs = _outputs(args.to, args.fields)
+    outputs = [] if ros.is_ros_output(args.output) else _outputs(args.to, args.fields)
     on_main_thread = threading.current_thread() is threading.main_thread()
     before = signal.signal(signal.SIGTERM, _terminated) if on_main_thread else None
     try:
@@ -267,6 +268,7 @@ def cmd_convert(args: argparse.Namespace) -> None:
             allow_no_checksum=args.allow_no_checksum,
             progress=_progress(args.log),
             fields=args.fields,
+            rate=args.rate,
         )
     except (KeyboardInterrupt, _Terminated) as e:
         # convert has removed its temporary file: the output is absent or as it was
@@ -278,8 +280,9 @@ def cmd_convert(args: argparse.Namespace) -> None:
     finally:
         if on_main_thread:
             signal.signal(signal.SIGTERM, before)
+    written = f" as {done.ros}" if done.ros is not None else ""
     print(
-        f"{args.output}: {done.records} {done.message} records; "
+        f"{args.output}: {done.records} {done.message} records{written}; "
         f"{done.rejected_runs} rejected runs ({done.rejected_bytes} bytes)",
         file=sys.stderr,
     )
@@ -421,10 +424,17 @@ def check_convert(args: argparse.Namespace) -> None:
         if args.log is None:
             raise UsageError("give a LOG file, or --port for a live sensor")
         check_input(args.log)
-        check_output(args.output, SUFFIXES, args.log)
+        if ros.is_ros_output(args.output):
+            check_ros(args)
+        else:
+            if args.rate is not None:
+                raise UsageError("--rate applies to ROS 2 output (.mcap, FOLDER/) only")
+            check_output(args.output, (*SUFFIXES, ros.SUFFIX), args.log)
         return
     if args.log is not None:
         raise UsageError(f"give a LOG file or --port, not both ({args.log!r}, {args.port!r})")
+    if ros.is_ros_output(args.output) or args.rate is not None:
+        raise UsageError("--port writes CSV rows: ROS 2 output (and --rate) needs a LOG file")
     if args.baud <= 0:
         raise UsageError(f"--baud must be positive, not {args.baud}")
     if args.count is not None and args.count <= 0:
@@ -433,6 +443,28 @@ def check_convert(args: argparse.Namespace) -> None:
         _positive("--idle", args.idle)
     if args.output != "-":
         check_output(args.output, None)
+
+
+def check_ros(args: argparse.Namespace) -> None:
+    """convert's arguments for a ROS 2 output: the messages' fields are fixed, so none
+    of the table's options; the output, and rosbags, before anything is read."""
+    for option, given in (
+        ("--to", args.to),
+        ("--fields", args.fields),
+        ("--radians", args.radians),
+    ):
+        if given:
+            raise UsageError(
+                f"{option} does not apply to ROS 2 output: it writes sensor_msgs/Imu "
+                "and MagneticField messages"
+            )
+    if args.rate is not None:
+        _positive("--rate", args.rate)
+    if ros.is_folder(args.output):
+        ros.check_folder(args.output)
+    else:
+        check_output(args.output, (ros.SUFFIX,), args.log)
+    ros.BagSink(args.output, args.rate)  # rosbags is there
 
 
 def run(args: argparse.Namespace) -> None:
@@ -463,7 +495,13 @@ def parser() -> argparse.ArgumentParser:
     info.set_defaults(run=cmd_info, check=check_info)
     conv = sub.add_parser("convert", help="write a log's attitude as CSV, NPZ or Parquet")
     conv.add_argument("log", nargs="?", help="the log file (or --port)")
-    conv.add_argument("-o", "--output", required=True, help="OUT.csv, OUT.npz or OUT.parquet")
+    conv.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="OUT.csv, OUT.npz or OUT.parquet; OUT.mcap or a new folder OUT/ (rosbag2): "
+        "ROS 2 sensor_msgs/Imu and MagneticField messages (quatnav[ros])",
+    )
     conv.add_argument(
         "--to",
         help="comma-separated: ypr, quat, dcm, rate (default ypr, none with --fields); each "
@@ -486,6 +524,12 @@ def parser() -> argparse.ArgumentParser:
         "--allow-no-checksum",
         action="store_true",
         help="accept messages sent with checksums off (*XX)",
+    )
+    conv.add_argument(
+        "--rate",
+        type=float,
+        help="ROS 2 output: sample rate in Hz that stamps records without time, from 0 "
+        f"(default {ros.DEFAULT_RATE:g})",
     )
     conv.add_argument("--port", help="read a live sensor on this serial port (pyserial)")
     conv.add_argument("--baud", type=int, default=115200, help="with --port (default 115200)")
