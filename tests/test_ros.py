@@ -293,11 +293,33 @@ def test_imu_arrays_refuse_bad_times_and_rates() -> None:
         vn.format_binary({"common.time_startup": 2**62, "common.quaternion": [0, 0, 0, 1]})
     )
     ((kind, rec),) = log.messages.items()
-    with pytest.raises(UsageError, match="line 1 has time 4611686018427387904 ns, outside ROS"):
+    with pytest.raises(UsageError, match=r"byte 0 \(line 1\) has time 4611686018427387904 ns, "):
         ros.imu_arrays(rec, log.fields[kind])
     for rate in (0, -1.0, float("nan"), float("inf")):
         with pytest.raises(UsageError, match="positive number of Hz"):
             ros.imu_arrays(rec[:0], (), rate=rate)
+
+
+def test_failure_midway_leaves_nothing(tmp_path: Path) -> None:
+    """A time no ROS stamp can hold in the log's last batch: an error naming its line,
+    and neither the output nor a temporary bag left behind (nor an old file harmed)."""
+    good = binary_log(10, ypr_u=False)
+    bad = vn.format_binary(
+        {
+            "common.time_startup": 2**62,
+            "common.quaternion": [0, 0, 0, 1],
+            "common.angular_rate": [0, 0, 0],
+            "common.accel": [0, 0, -9.8],
+            "common.mag_pres": [0, 0, 0, 25, 101],
+        }
+    )
+    (tmp_path / "f.bin").write_bytes(good + bad)
+    (tmp_path / "old.mcap").write_bytes(b"old")
+    for out in (tmp_path / "old.mcap", f"{tmp_path}/bag/"):
+        with pytest.raises(UsageError, match=rf"byte {len(good)} \(line 3\) has time {2**62} ns"):
+            ros.write(tmp_path / "f.bin", out, batch_bytes=len(good))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.bin", "old.mcap"]
+    assert (tmp_path / "old.mcap").read_bytes() == b"old"
 
 
 def one_error_line(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
@@ -354,4 +376,4 @@ def test_cli_without_rosbags(
     assert one_error_line(argv, capsys) == (
         "ROS 2 output needs rosbags (pip install 'quatnav[ros]')"
     )
-    assert main(["convert", str(log), "-o", str(tmp_path / "x.csv")]) == 0  # tables need none
+    assert main(["convert", str(log), "-o", str(tmp_path / "x.npz")]) == 0  # tables need none

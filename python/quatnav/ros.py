@@ -16,6 +16,7 @@ east-north-up world (`quatnav.interop.ned_frd_to_enu_flu`), vectors are in FLU b
 
 from __future__ import annotations
 
+import functools
 import numbers
 import os
 import shutil
@@ -103,6 +104,11 @@ def _check_rate(rate: float) -> float:
     if not (isinstance(rate, numbers.Real) and np.isfinite(rate) and rate > 0):
         raise UsageError(f"the sample rate must be a positive number of Hz, not {rate!r}")
     return float(rate)
+
+
+def _place(records: np.ndarray, k: int) -> str:
+    """Where record ``k`` is in its log, for a message."""
+    return f"the record at byte {int(records['offset'][k])} (line {int(records['line'][k])})"
 
 
 def _own(records: np.ndarray, fields: dict[str, str], names: tuple[str, ...], unit: str) -> Any:
@@ -209,8 +215,8 @@ def imu_arrays(
         values = time.values  # ns: exact integers
         if time.unit == "s":  # the ASCII time of week: the nearest ns
             if not np.isfinite(values).all():
-                bad = int(records["line"][~np.isfinite(values)][0])
-                raise UsageError(f"the record at line {bad} has no {time.source} time")
+                k = int(np.argmin(np.isfinite(values)))
+                raise UsageError(f"{_place(records, k)} has no {time.source} time")
             values = np.rint(values * 1e9)
         stamp, stamps_from = values.astype(np.int64), time.source
     else:  # no time, or serial_count, whose unit register 30 decides
@@ -220,8 +226,7 @@ def imu_arrays(
     if outside.any():
         k = int(np.argmax(outside))
         raise UsageError(
-            f"the record at line {int(records['line'][k])} has time {stamp[k]} ns, "
-            "outside ROS stamps (0 to 2^31 s)"
+            f"{_place(records, k)} has time {stamp[k]} ns, outside ROS stamps (0 to 2^31 s)"
         )
 
     q = attitude_of(records)
@@ -291,13 +296,21 @@ def check_folder(output: str | os.PathLike[str]) -> None:
         raise UsageError(f"cannot write {name}: permission denied in {str(parent)!r}")
 
 
-def _rosbags() -> Any:
-    """The rosbags modules used here, or the one-line error that says how to get them."""
+def _rosbags() -> tuple[Any, Any]:
+    """rosbags' rosbag2 module and its typestore of ROS 2's message types, or the
+    one-line error that says how to get them."""
     try:
         from rosbags import rosbag2, typesys
     except ImportError as e:
         raise UsageError("ROS 2 output needs rosbags (pip install 'quatnav[ros]')") from e
-    return rosbag2, typesys
+    return rosbag2, _typestore(typesys)
+
+
+@functools.cache
+def _typestore(typesys: Any) -> Any:
+    # Jazzy's types, which are Humble's through Kilted's for these (sensor_msgs has not
+    # changed); made once, since building a typestore takes a tenth of a second
+    return typesys.get_typestore(typesys.Stores.ROS2_JAZZY)
 
 
 class BagSink:
@@ -307,7 +320,8 @@ class BagSink:
     ``.OUT.*.part``); `commit` moves it into place: its MCAP file to ``out`` for a
     ``.mcap`` output, the folder itself for a rosbag2 folder. Leaving the ``with``
     block without `commit` removes it, as `quatnav._convert.Sink` does for tables.
-    Memory holds one batch's messages: rosbags writes the MCAP file in chunks of 1 MB.
+    Memory holds one batch's arrays (`imu_arrays`); each message is serialized and
+    written in turn, and rosbags writes the MCAP file in chunks of 1 MB.
 
     Parameters
     ----------
@@ -318,9 +332,7 @@ class BagSink:
     """
 
     def __init__(self, out: str | os.PathLike[str], rate: float | None = None) -> None:
-        self.rosbag2, typesys = _rosbags()
-        # a message type of Humble through Kilted alike (sensor_msgs has not changed)
-        self.store = typesys.get_typestore(typesys.Stores.ROS2_JAZZY)
+        self.rosbag2, self.store = _rosbags()
         self.folder = is_folder(out)
         self.out = Path(out)
         if not self.folder and self.out.suffix.lower() != SUFFIX:
