@@ -493,7 +493,9 @@ def parser() -> argparse.ArgumentParser:
         help="accept messages sent with checksums off (*XX)",
     )
     info.set_defaults(run=cmd_info, check=check_info)
-    conv = sub.add_parser("convert", help="write a log's attitude as CSV, NPZ or Parquet")
+    conv = sub.add_parser(
+        "convert", help="write a log's attitude as CSV, NPZ or Parquet, or ROS 2 messages"
+    )
     conv.add_argument("log", nargs="?", help="the log file (or --port)")
     conv.add_argument(
         "-o",

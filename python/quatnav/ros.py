@@ -450,8 +450,8 @@ def write(
     path : path
         The log.
     output : path
-        ``NAME.mcap``: one MCAP file; ``NAME/`` (ending in ``/``): a new rosbag2 folder
-        with its ``metadata.yaml`` and ``NAME.mcap``.
+        ``NAME.mcap``: one MCAP file; ``"NAME/"``, a string ending in ``/`` (a `Path`
+        drops it): a new rosbag2 folder with its ``metadata.yaml`` and ``NAME.mcap``.
     message : str, optional
         The kind, as ``quatnav convert --message`` takes it; by default the kind with
         attitude that has most records.
