@@ -166,7 +166,7 @@ def imu_arrays(
     trailer, whose unit register 30 sets) is stamped ``k / rate`` from 0.
 
     **Orientation.** ``ned_frd_to_enu_flu(q)`` of the record's quaternion, or of the one
-    `quatnav._convert.attitude_of` makes of its DCM or yaw, pitch and roll. Its
+    ``quatnav convert`` computes from its DCM, else its yaw, pitch and roll. Its
     covariance, from the attitude uncertainty the sensor reports (the Attitude
     group's YprU, yaw, pitch and roll standard deviations in degrees; else an INS
     message's one ``att_uncertainty``) is the diagonal ``(σ_roll², σ_pitch²,
