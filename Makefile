@@ -23,7 +23,7 @@ export QUATNAV_VECTORNAV_DATA
 # meson-python's editable install calls meson and ninja from the environment
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all venv demo test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
+.PHONY: all venv demo docs test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
 
 all: venv
 
@@ -47,6 +47,18 @@ demo: venv
 	$(VENV)/bin/quatnav plot $(SAMPLE) -o $(DEMO_OUT)/attitude.png --rate 50
 	@head -4 $(DEMO_OUT)/attitude.csv
 	$(PY) examples/an002_demo.py
+
+# The documentation site: Sphinx from docs/ (the markdown pages, the numpydoc docstrings,
+# the command line from its parser, examples run during the build) into build/docs/html;
+# any warning fails it. The [docs] extra of pyproject.toml is installed first.
+DOCS_OUT := build/docs
+$(VENV)/.docs-installed: $(VENV)/.installed pyproject.toml
+	$(PY) -m pip install -q --no-build-isolation -e '.[docs]'
+	touch $@
+
+docs: $(VENV)/.docs-installed
+	$(VENV)/bin/sphinx-build -W --keep-going -q -b html -d $(DOCS_OUT)/doctrees docs $(DOCS_OUT)/html
+	@echo "docs: $(DOCS_OUT)/html/index.html"
 
 test: test-c fuzz test-py
 

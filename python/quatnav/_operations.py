@@ -453,12 +453,12 @@ def random(
     rng : numpy.random.Generator, optional
         The source of randomness (default: a new ``np.random.default_rng()``); pass a
         seeded one for reproducible results.
-    out : ndarray, shape (n, 4) or (*n, 4), optional
+    out : ndarray, shape (n, 4), or ``(*n, 4)`` for a tuple ``n``, optional
         Where to write the result.
 
     Returns
     -------
-    q : ndarray, shape (n, 4) or (*n, 4)
+    q : ndarray, shape (n, 4), or ``(*n, 4)`` for a tuple ``n``
         Unit quaternions, scalar-last, ``q3 >= 0``, uniform over the rotations (Haar
         measure): normalized four-dimensional Gaussian samples.
 
