@@ -33,6 +33,9 @@ exclude_patterns = ["_build", "_ext"]
 # `name` in a docstring links to that object where it exists (as numpy's documentation)
 default_role = "autolink"
 
+# quotes and ellipses typographic, but "--port" stays two hyphens
+smartquotes_action = "qe"
+
 # MyST: GitHub's anchors for the headings, so the markdown's own links (#14-sentences-...)
 # work on the site as on GitHub
 myst_heading_anchors = 4
@@ -58,5 +61,10 @@ html_theme_options = {
     "show_toc_level": 2,
     "header_links_before_dropdown": 7,
 }
-html_static_path: list[str] = []
+# pages without subpages need no left sidebar: their tables get its width
+html_sidebars = {
+    page: [] for page in ("CONVENTIONS", "VECTORNAV_PROTOCOL", "cli", "architecture", "changelog")
+}
+html_static_path = ["_static"]
+html_css_files = ["quatnav.css"]
 html_show_sourcelink = False

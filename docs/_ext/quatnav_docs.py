@@ -95,13 +95,16 @@ def _auto_directive(obj: Any) -> str:
 def _reference(module: str, names: list[str]) -> list[str]:
     """reST of a summary table of ``names`` of ``module``, then each one in full."""
     mod = importlib.import_module(module)
-    lines = [f".. currentmodule:: {module}", "", ".. autosummary::", ""]
+    lines = [f".. currentmodule:: {module}", "", ".. autosummary::", "   :nosignatures:", ""]
     lines += [f"   {name}" for name in names]
     for name in names:
-        directive = _auto_directive(getattr(mod, name))
+        obj = getattr(mod, name)
+        directive = _auto_directive(obj)
         lines += ["", f".. {directive}:: {name}"]
         if directive == "autoclass":
             lines.append("   :members:")
+        elif directive == "autodata" and len(repr(obj)) > 80:
+            lines.append("   :no-value:")  # a table: its docstring says what it holds
     return lines
 
 
@@ -112,6 +115,7 @@ class _Generated(SphinxDirective):
         raise NotImplementedError
 
     def run(self) -> list[nodes.Node]:
+        self.env.note_dependency(__file__)
         container = nodes.section()
         source = self.get_source_info()[0]
         content = StringList(self.rest(), source=source)
@@ -172,22 +176,37 @@ def _arguments(parser: argparse.ArgumentParser) -> nodes.definition_list:
     return items
 
 
+def _usage(parser: argparse.ArgumentParser) -> str:
+    """The usage lines, wrapped as on a terminal of 72 columns (argparse reads COLUMNS)."""
+    columns = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "72"
+    try:
+        return parser.format_usage().strip()
+    finally:
+        if columns is None:
+            del os.environ["COLUMNS"]
+        else:
+            os.environ["COLUMNS"] = columns
+
+
 class Cli(SphinxDirective):
     """Each subcommand of ``quatnav.cli.parser()``: what it does, usage, arguments."""
 
     def run(self) -> list[nodes.Node]:
         from quatnav import cli
 
+        self.env.note_dependency(__file__)
         self.env.note_dependency(inspect.getsourcefile(cli))
         parser = cli.parser()
         subparsers = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
         helps = {a.dest: a.help for a in subparsers._choices_actions}
-        out: list[nodes.Node] = [nodes.literal_block(text=parser.format_usage().strip())]
+        out: list[nodes.Node] = [nodes.literal_block(text=_usage(parser))]
         for name, sub in subparsers.choices.items():
             section = nodes.section(ids=[f"quatnav-{name}"], names=[f"quatnav {name}"])
             section += nodes.title(text=f"quatnav {name}")
-            section += nodes.paragraph(text=(helps.get(name) or "").capitalize() + ".")
-            section += nodes.literal_block(text=sub.format_usage().strip())
+            what = helps.get(name) or ""
+            section += nodes.paragraph(text=what[:1].upper() + what[1:] + ".")
+            section += nodes.literal_block(text=_usage(sub))
             section += _arguments(sub)
             self.state.document.note_implicit_target(section)
             out.append(section)
@@ -201,6 +220,7 @@ class Run(SphinxDirective):
     option_spec: ClassVar[dict[str, Callable[[str], Any]]] = {"file": directives.unchanged_required}
 
     def run(self) -> list[nodes.Node]:
+        self.env.note_dependency(__file__)
         namespaces = self.env.temp_data.setdefault("quatnav_run", {})
         namespace = namespaces.setdefault(self.env.docname, {"__name__": "__docs__"})
         script = self.options.get("file")
