@@ -30,6 +30,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, ClassVar
 
+import numpy as np
 from docutils import nodes
 from docutils.parsers.rst import directives
 from docutils.statemachine import StringList
@@ -234,7 +235,12 @@ class Run(SphinxDirective):
         cwd = os.getcwd()
         try:
             os.chdir(ROOT)
-            with contextlib.redirect_stdout(printed), contextlib.redirect_stderr(printed):
+            # numpy's print options as a script sets them end with it
+            with (
+                np.printoptions(),
+                contextlib.redirect_stdout(printed),
+                contextlib.redirect_stderr(printed),
+            ):
                 if script:
                     runpy.run_path(str(path), run_name="__main__")
                 else:
