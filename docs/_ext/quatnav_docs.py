@@ -93,9 +93,16 @@ def _auto_directive(obj: Any) -> str:
     return "autodata"
 
 
-def _reference(module: str, names: list[str]) -> list[str]:
-    """reST of a summary table of ``names`` of ``module``, then each one in full."""
+def _reference(env: Any, module: str, names: list[str]) -> list[str]:
+    """reST of a summary table of ``names`` of ``module``, then each one in full.
+
+    The page is read again when the module that defines one of them changes (autodoc
+    notes only ``module``'s file, not those of the names it imports).
+    """
     mod = importlib.import_module(module)
+    for name in names:
+        source = inspect.getmodule(getattr(mod, name)) or mod
+        env.note_dependency(source.__file__)
     lines = [f".. currentmodule:: {module}", "", ".. autosummary::", "   :nosignatures:", ""]
     lines += [f"   {name}" for name in names]
     for name in names:
@@ -138,7 +145,7 @@ class Functions(_Generated):
                     self.env.quatnav_tables = {}
                 shown = self.env.quatnav_tables.setdefault(self.env.docname, set())
                 shown.update(names)
-                return _reference("quatnav", names)
+                return _reference(self.env, "quatnav", names)
         raise self.error(f"no function table of README.md lists {name}")
 
 
@@ -149,7 +156,7 @@ class Members(_Generated):
 
     def rest(self) -> list[str]:
         module = self.arguments[0]
-        return _reference(module, list(importlib.import_module(module).__all__))
+        return _reference(self.env, module, list(importlib.import_module(module).__all__))
 
 
 def _option_text(action: argparse.Action, formatter: argparse.HelpFormatter) -> str:
