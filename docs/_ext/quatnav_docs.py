@@ -35,6 +35,7 @@ from docutils import nodes
 from docutils.parsers.rst import directives
 from docutils.statemachine import StringList
 from sphinx.application import Sphinx
+from sphinx.environment import BuildEnvironment
 from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
 from sphinx.util.nodes import nested_parse_with_titles
@@ -93,7 +94,7 @@ def _auto_directive(obj: Any) -> str:
     return "autodata"
 
 
-def _reference(env: Any, module: str, names: list[str]) -> list[str]:
+def _reference(env: BuildEnvironment, module: str, names: list[str]) -> list[str]:
     """reST of a summary table of ``names`` of ``module``, then each one in full.
 
     The page is read again when the module that defines one of them changes (autodoc
@@ -157,6 +158,10 @@ class Members(_Generated):
     def rest(self) -> list[str]:
         module = self.arguments[0]
         return _reference(self.env, module, list(importlib.import_module(module).__all__))
+
+
+# The command line page reads the parser as argparse's own help does: its actions, and
+# its formatter for metavars and %(default)s (no public API gives either).
 
 
 def _option_text(action: argparse.Action, formatter: argparse.HelpFormatter) -> str:
@@ -267,7 +272,7 @@ class Run(SphinxDirective):
         return out
 
 
-def check_tables(app: Sphinx, env: Any) -> None:
+def check_tables(app: Sphinx, env: BuildEnvironment) -> None:
     """Every public function of quatnav is on a page of the API reference."""
     import quatnav
 
@@ -277,7 +282,7 @@ def check_tables(app: Sphinx, env: Any) -> None:
         logger.warning("public functions in no rendered README table: %s", ", ".join(missing))
 
 
-def purge(app: Sphinx, env: Any, docname: str) -> None:
+def purge(app: Sphinx, env: BuildEnvironment, docname: str) -> None:
     getattr(env, "quatnav_tables", {}).pop(docname, None)
 
 
