@@ -61,10 +61,26 @@ def _available_memory() -> int | None:
 def check_size(duration: float, rate: float, available: int | None = None) -> int:
     """The number of records of a recording, after checking that it can be made.
 
-    Raises ValueError, naming the limit, for a duration or rate that is not a
-    positive finite number, a recording of no records, or one whose memory (the
-    1 kHz integration and the records' text) exceeds ``available`` bytes (default:
-    what the machine has free now).
+    Parameters
+    ----------
+    duration : float
+        Length of the recording in s.
+    rate : float
+        Output rate in Hz.
+    available : int, optional
+        Bytes of memory the recording may use; default: what the machine has free now.
+
+    Returns
+    -------
+    int
+        ``round(duration * rate)``.
+
+    Raises
+    ------
+    ValueError
+        Naming the limit, for a duration or rate that is not a positive finite number,
+        a recording of no records, or one whose memory (the 1 kHz integration and the
+        records' text) exceeds ``available`` bytes.
 
     Examples
     --------
@@ -106,7 +122,34 @@ def body_rate(t: np.ndarray) -> np.ndarray:
 
 
 def trajectory(duration: float, rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Times [s], attitudes (scalar-last) and true body rates [rad/s] at ``rate`` Hz."""
+    """The true motion of the simulated sensor, sampled at ``rate`` Hz.
+
+    Parameters
+    ----------
+    duration : float
+        Length in s.
+    rate : float
+        Sample rate in Hz.
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+        Times in s from 0, ``n = round(duration * rate)``.
+    q : ndarray, shape (n, 4)
+        Attitudes, scalar-last (x, y, z, w): yaw 35°, pitch 2°, roll -1° at ``t = 0``,
+        then the integral (RK4 at 1 kHz) of the body rate.
+    omega : ndarray, shape (n, 3)
+        True body rates in rad/s.
+
+    Examples
+    --------
+    >>> from quatnav import simulate
+    >>> t, q, omega = simulate.trajectory(1.0, 10)
+    >>> t.shape, q.shape, omega.shape
+    ((10,), (10, 4), (10, 3))
+    >>> q[0].round(6)
+    array([-0.013569,  0.01402 ,  0.300794,  0.95349 ])
+    """
     n_out = round(duration * rate)
     step = _steps(rate)
     t_fine = np.arange(n_out * step) / (rate * step)
@@ -130,7 +173,38 @@ def _measurements(
 
 
 def recording(duration: float, rate: float, message: str = "YMR", seed: int = 1) -> str:
-    """The recording as the sensor would print it: ``$VNYMR`` or ``$VNQMR`` lines."""
+    """The recording as the sensor would print it: ``$VNYMR`` or ``$VNQMR`` lines.
+
+    Parameters
+    ----------
+    duration : float
+        Length in s.
+    rate : float
+        Output rate in Hz.
+    message : {"YMR", "QMR"}, default "YMR"
+        The message: yaw, pitch and roll in degrees, or the quaternion; then the
+        magnetometer [Gauss], accelerometer [m/s^2] and gyro [rad/s] readings, with noise.
+    seed : int, default 1
+        Seed of the noise.
+
+    Returns
+    -------
+    str
+        One line per record, each with its checksum and CR LF, as `vn.format_ascii`
+        writes them.
+
+    Raises
+    ------
+    ValueError
+        For a message other than YMR and QMR.
+
+    Examples
+    --------
+    >>> from quatnav import simulate
+    >>> lines = simulate.recording(0.1, 50).splitlines()
+    >>> len(lines), lines[0][:40]
+    (5, '$VNYMR,+035.000,+002.000,-001.000,+00.15')
+    """
     _, q, _, mag, accel, gyro = _measurements(duration, rate, seed)
     if message == "YMR":
         head = _attitude.quat_to_ypr(q, degrees=True)
@@ -158,6 +232,29 @@ def binary_recording(duration: float, rate: float, seed: int = 1) -> bytes:
 
     TimeStartup counts ns from the sensor's power-up; MagPres adds a temperature
     of 25 degC and a pressure of 101.325 kPa with noise.
+
+    Parameters
+    ----------
+    duration : float
+        Length in s.
+    rate : float
+        Output rate in Hz.
+    seed : int, default 1
+        Seed of the noise.
+
+    Returns
+    -------
+    bytes
+        One packet per record, as `vn.format_binary` writes them.
+
+    Examples
+    --------
+    >>> import quatnav.vn as vn
+    >>> from quatnav import simulate
+    >>> log = vn.read(simulate.binary_recording(0.1, 50))
+    >>> kind = log.messages["common.0531"]
+    >>> len(kind), kind.dtype.names[:5]
+    (5, ('time_startup', 'qx', 'qy', 'qz', 'qw'))
     """
     rng = np.random.default_rng(seed + 1)
     t, q, _, mag, accel, gyro = _measurements(duration, rate, seed)

@@ -1096,6 +1096,18 @@ def column_name(name: str, unit: str) -> str:
     other character but letters and digits (``/``) turned into ``_``; counts, status
     words, unitless values and text (unit ``"1"``, ``""``, ``"text"``) keep their name.
 
+    Parameters
+    ----------
+    name : str
+        The field's name, as in `FIELDS` and `BINARY_FIELDS`.
+    unit : str
+        Its unit, as there.
+
+    Returns
+    -------
+    str
+        The column name.
+
     Examples
     --------
     >>> import quatnav.vn as vn
