@@ -2,17 +2,18 @@
 
 - ``quatnav-functions NAME``: the functions of the README table that lists ``NAME``
   (a summary table, then each function in full), so the API reference is grouped as
-  the README's tables are; the build fails when a public function of ``quatnav`` is in
-  no rendered table.
-- ``quatnav-members MODULE``: every name of ``MODULE.__all__``, the same way.
+  the README's tables are; with ``:module: quatnav.dask``, that module's versions.
+- ``quatnav-members MODULE``: every name of ``MODULE.__all__``, the same way; with
+  ``:others:``, those in no README table.
+- The build fails when a public name of a module of `MODULES` is on no page.
 - ``quatnav-cli``: the command line, walked from ``quatnav.cli.parser()``.
-- The pages ``index``, ``architecture`` and ``changelog`` are the repository's
-  README.md, ARCHITECTURE.md and CHANGELOG.md, their links between these files made
-  links between the pages.
 - ``quatnav-run``: Python code run during the build, shown with what it prints; the
   build fails when it raises. ``:file:`` runs a script of the repository as
   ``__main__`` instead. Code blocks of one page share one namespace and run in the
   repository's root, so paths are those of the README.
+- The pages ``index``, ``architecture`` and ``changelog`` are the repository's
+  README.md, ARCHITECTURE.md and CHANGELOG.md, their links between these files made
+  links between the pages.
 """
 
 from __future__ import annotations
@@ -46,6 +47,8 @@ ROOT = Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
 # the header of the README's function tables (as tests/test_api.py reads them)
 TABLE_HEADER = "| function | shapes | what |"
+# the modules whose every public name the API reference shows
+MODULES = ("quatnav", "quatnav.vn", "quatnav.interop", "quatnav.dask", "quatnav.simulate")
 
 
 # the pages that are a file of the repository's root, and the page of each markdown file
@@ -101,6 +104,9 @@ def _reference(env: BuildEnvironment, module: str, names: list[str]) -> list[str
     notes only ``module``'s file, not those of the names it imports).
     """
     mod = importlib.import_module(module)
+    if not hasattr(env, "quatnav_shown"):
+        env.quatnav_shown = {}
+    env.quatnav_shown.setdefault(env.docname, set()).update(f"{module}.{n}" for n in names)
     for name in names:
         source = inspect.getmodule(getattr(mod, name)) or mod
         env.note_dependency(source.__file__)
@@ -136,17 +142,18 @@ class Functions(_Generated):
     """The README table that lists the function named by the argument."""
 
     required_arguments = 1
+    option_spec: ClassVar[dict[str, Callable[[str], Any]]] = {
+        "module": directives.unchanged_required
+    }
 
     def rest(self) -> list[str]:
         name = self.arguments[0]
+        module = self.options.get("module", "quatnav")
+        public = importlib.import_module(module).__all__
+        self.env.note_dependency(str(README))
         for names in readme_tables():
             if name in names:
-                self.env.note_dependency(str(README))
-                if not hasattr(self.env, "quatnav_tables"):
-                    self.env.quatnav_tables = {}
-                shown = self.env.quatnav_tables.setdefault(self.env.docname, set())
-                shown.update(names)
-                return _reference(self.env, "quatnav", names)
+                return _reference(self.env, module, [n for n in names if n in public])
         raise self.error(f"no function table of README.md lists {name}")
 
 
@@ -154,10 +161,16 @@ class Members(_Generated):
     """Every public name of a module, in the order of its ``__all__``."""
 
     required_arguments = 1
+    option_spec: ClassVar[dict[str, Callable[[str], Any]]] = {"others": directives.flag}
 
     def rest(self) -> list[str]:
         module = self.arguments[0]
-        return _reference(self.env, module, list(importlib.import_module(module).__all__))
+        names = list(importlib.import_module(module).__all__)
+        if "others" in self.options:
+            self.env.note_dependency(str(README))
+            in_tables = {n for table in readme_tables() for n in table}
+            names = [n for n in names if n not in in_tables]
+        return _reference(self.env, module, names)
 
 
 # The command line page reads the parser as argparse's own help does: its actions, and
@@ -272,18 +285,17 @@ class Run(SphinxDirective):
         return out
 
 
-def check_tables(app: Sphinx, env: BuildEnvironment) -> None:
-    """Every public function of quatnav is on a page of the API reference."""
-    import quatnav
-
-    shown = set().union(*getattr(env, "quatnav_tables", {}).values())
-    missing = sorted(set(quatnav.__all__) - shown)
+def check_shown(app: Sphinx, env: BuildEnvironment) -> None:
+    """Every public name of `MODULES` is on a page of the API reference."""
+    shown = set().union(*getattr(env, "quatnav_shown", {}).values())
+    public = {f"{m}.{n}" for m in MODULES for n in importlib.import_module(m).__all__}
+    missing = sorted(public - shown)
     if missing:
-        logger.warning("public functions in no rendered README table: %s", ", ".join(missing))
+        logger.warning("public names on no page of the API reference: %s", ", ".join(missing))
 
 
 def purge(app: Sphinx, env: BuildEnvironment, docname: str) -> None:
-    getattr(env, "quatnav_tables", {}).pop(docname, None)
+    getattr(env, "quatnav_shown", {}).pop(docname, None)
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
@@ -293,5 +305,5 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_directive("quatnav-run", Run)
     app.connect("source-read", root_page)
     app.connect("env-purge-doc", purge)
-    app.connect("env-check-consistency", check_tables)
-    return {"parallel_read_safe": False, "env_version": 1}
+    app.connect("env-check-consistency", check_shown)
+    return {"parallel_read_safe": False, "env_version": 2}
