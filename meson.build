@@ -67,6 +67,8 @@ py.install_sources(
   'python/quatnav/_convert.py',
   'python/quatnav/dask.py',
   'python/quatnav/simulate.py',
+  'python/quatnav/_view.py',
+  'python/quatnav/_view.js',
   'python/quatnav/py.typed',
   subdir: 'quatnav',
 )

@@ -7,12 +7,13 @@ radians unless ``degrees=True``. See docs/CONVENTIONS.md.
 """
 
 # The package's public names are those of its modules' __all__, each declared once there.
-from . import _attitude, _euler, _kinematics, _operations, _threads
+from . import _attitude, _euler, _kinematics, _operations, _threads, _view
 from ._attitude import *
 from ._euler import *
 from ._kinematics import *
 from ._operations import *
 from ._threads import *
+from ._view import *
 
 __version__ = "0.1.0"
 
@@ -22,4 +23,5 @@ __all__ = [
     *_kinematics.__all__,
     *_operations.__all__,
     *_threads.__all__,
+    *_view.__all__,
 ]

@@ -47,6 +47,7 @@ __all__ = [
     "outputs_of",
     "read_log",
     "table",
+    "times",
     "write",
 ]
 
@@ -241,6 +242,16 @@ def table(
     if outputs:
         cols.update({k: v for k, v in _outputs(records, outputs, degrees).items() if k not in cols})
     return cols
+
+
+def times(time: vn.RecordTime, n: int, rate: float) -> tuple[np.ndarray, str]:
+    """The seconds that ``n`` records are drawn at, and their axis label: since the
+    first record when every record has a time (`quatnav.vn.RecordTime.elapsed`), else
+    their positions at ``rate`` Hz."""
+    elapsed = time.elapsed
+    if elapsed is not None and bool(np.isfinite(elapsed).all()):
+        return elapsed, f"time [s] from {time.source}"
+    return np.arange(n) / rate, f"time [s] at {rate:g} Hz"
 
 
 def _outputs(records: np.ndarray, outputs: Sequence[str], degrees: bool) -> dict[str, np.ndarray]:
@@ -549,7 +560,7 @@ the folder '/no/such/folder' does not exist
     if p.is_dir():
         raise UsageError(f"cannot write {name}: it is a folder")
     if suffixes is not None and p.suffix.lower() not in suffixes:
-        known = ", ".join(suffixes[:-1]) + f" or {suffixes[-1]}"
+        known = ", ".join(suffixes[:-1]) + " or " * (len(suffixes) > 1) + suffixes[-1]
         raise UsageError(f"unknown output type {p.suffix or '(none)'!r}: use {known}")
     folder = p.parent
     if not folder.exists():

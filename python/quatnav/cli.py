@@ -3,7 +3,8 @@
 ``quatnav info LOG`` summarizes a log (per kind: records, sample rate, time span,
 fields); ``quatnav convert LOG -o OUT`` writes its attitude as CSV, NPZ or Parquet
 (``--message KIND --fields all``: every field of a kind); ``quatnav plot LOG -o
-OUT.png`` draws yaw, pitch, roll and the angular rates against time; ``quatnav
+OUT.png`` draws yaw, pitch, roll and the angular rates against time; ``quatnav view
+LOG -o OUT.html`` replays the attitude in 3D beside them, in one offline page; ``quatnav
 simulate -o LOG`` writes a realistic recording. Every failure (an input that is no
 log, a log without usable records, an output that cannot be written, an argument that
 cannot be satisfied) prints one line naming its cause and exits with status 2.
@@ -41,9 +42,11 @@ from ._convert import (
     matches,
     outputs_of,
     table,
+    times,
 )
 from ._convert import read_log as _read_log
 from ._threads import get_num_threads
+from ._view import _plotly, view
 
 __all__ = ["main"]
 
@@ -321,10 +324,7 @@ def cmd_plot(args: argparse.Namespace) -> None:
     plt = _pyplot()
     cols = table(records, ["ypr"], degrees=True)
     names = records.dtype.names or ()
-    time = log.time(message)
-    elapsed = time.elapsed
-    timed = elapsed is not None and bool(np.isfinite(elapsed).all())
-    t = elapsed if timed else np.arange(len(records)) / args.rate
+    t, time_label = times(log.time(message), len(records), args.rate)
     has_rate = all(f in names for f in RATE)
     fig, axes = plt.subplots(
         2 if has_rate else 1, 1, sharex=True, figsize=(10, 7 if has_rate else 4), squeeze=False
@@ -343,9 +343,7 @@ def cmd_plot(args: argparse.Namespace) -> None:
         ax.set_ylabel("body angular rate [rad/s]")
         ax.legend(loc="upper right")
         ax.grid(True, alpha=0.3)
-    axes[-1, 0].set_xlabel(
-        f"time [s] from {time.source}" if timed else f"time [s] at {args.rate:g} Hz"
-    )
+    axes[-1, 0].set_xlabel(time_label)
     fig.tight_layout()
     try:
         fig.savefig(args.output, dpi=120)
@@ -354,6 +352,25 @@ def cmd_plot(args: argparse.Namespace) -> None:
     finally:
         plt.close(fig)
     print(f"{args.output}: {len(records)} {message} records plotted", file=sys.stderr)
+
+
+def check_view(args: argparse.Namespace) -> None:
+    _positive("--rate", args.rate)
+    check_input(args.log)
+    _plotly()
+    check_output(args.output, [".html"], args.log)
+
+
+def cmd_view(args: argparse.Namespace) -> None:
+    page = view(
+        args.log,
+        args.output,
+        message=args.message,
+        sample_rate=args.rate,
+        degrees=not args.radians,
+        allow_no_checksum=args.allow_no_checksum,
+    )
+    print(f"{args.output}: {page.title}", file=sys.stderr)
 
 
 def check_simulate(args: argparse.Namespace) -> None:
@@ -504,6 +521,23 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("--message", help="the message kind to plot (default: most records)")
     plot.add_argument("--allow-no-checksum", action="store_true")
     plot.set_defaults(run=cmd_plot, check=check_plot)
+    viewer = sub.add_parser(
+        "view", help="replay the attitude in 3D beside its plots: one offline HTML page"
+    )
+    viewer.add_argument("log")
+    viewer.add_argument("-o", "--output", required=True, help="OUT.html")
+    viewer.add_argument(
+        "--rate",
+        type=float,
+        default=50.0,
+        help="sample rate in Hz of logs without time stamps (default 50)",
+    )
+    viewer.add_argument("--message", help="the message kind to show (default: most records)")
+    viewer.add_argument(
+        "--radians", action="store_true", help="angles in rad, rates in rad/s (default degrees)"
+    )
+    viewer.add_argument("--allow-no-checksum", action="store_true")
+    viewer.set_defaults(run=cmd_view, check=check_view)
     sim = sub.add_parser("simulate", help="write a realistic recording of a sensor in motion")
     sim.add_argument("-o", "--output", required=True)
     sim.add_argument("--message", default="YMR", help="YMR (default) or QMR")
