@@ -82,6 +82,19 @@ def test_page_of_a_long_log_is_decimated_and_small(tmp_path: Path) -> None:
     assert size == len(page.html.encode()) and size < 20 * MIB
 
 
+def test_view_loads_on_first_use() -> None:
+    """``import quatnav`` does not load the page's code, the log readers or plotly."""
+    import subprocess
+
+    code = (
+        "import sys, quatnav; before = {'quatnav._view', 'quatnav.vn', 'plotly'} & set(sys.modules)"
+        "; quatnav.view; print(sorted(before), 'quatnav._view' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout == "[] True\n"
+    assert list(qn._ON_FIRST_USE) == qn._view.__all__
+
+
 def test_decimate_keeps_each_runs_extremes() -> None:
     rng = np.random.default_rng(5)
     x = rng.standard_normal((6, 100_003)).cumsum(axis=1)
@@ -239,7 +252,9 @@ def test_browser_seeks_and_draws_the_logs_attitude(replay: tuple[Any, vn.Log]) -
         state = browser.execute_script(f"quatnavView.seek({at}); return quatnavView.state()")
         k = int(np.searchsorted(t, min(at, t[-1]), side="right") - 1)
         assert state["sample"] == k and state["time"] == min(at, t[-1])
-        assert state["cursors"] == [state["time"]] * 2
+        np.testing.assert_allclose(
+            state["cursors"], [state["time"]] * 2, atol=1e-3
+        )  # drawn in pixels
         np.testing.assert_allclose(drawn_attitude(state), qn.quat_to_dcm(q[k]), atol=1e-6)
 
 
@@ -267,7 +282,8 @@ def test_browser_plays_and_click_seeks(replay: tuple[Any, vn.Log]) -> None:
     plot = browser.find_element(By.CSS_SELECTOR, "#plots .nsewdrag")
     ActionChains(browser).move_to_element(plot).click().perform()
     state = browser.execute_script("return quatnavView.state()")
-    assert 5 < state["time"] < 15 and state["cursors"] == [state["time"]] * 2
+    assert 5 < state["time"] < 15
+    np.testing.assert_allclose(state["cursors"], [state["time"]] * 2, atol=1e-3)  # drawn in pixels
 
 
 def test_browser_screenshot_is_not_blank(replay: tuple[Any, vn.Log], tmp_path: Path) -> None:

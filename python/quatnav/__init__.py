@@ -6,16 +6,22 @@ vectors, ``v_body = C @ v_ref``; yaw, pitch and roll are the 3-2-1 sequence, in
 radians unless ``degrees=True``. See docs/CONVENTIONS.md.
 """
 
+import importlib
+from typing import Any
+
 # The package's public names are those of its modules' __all__, each declared once there.
-from . import _attitude, _euler, _kinematics, _operations, _threads, _view
+from . import _attitude, _euler, _kinematics, _operations, _threads
 from ._attitude import *
 from ._euler import *
 from ._kinematics import *
 from ._operations import *
 from ._threads import *
-from ._view import *
 
 __version__ = "0.1.0"
+
+#: Names whose module loads on first use, with the log readers it needs, so that
+#: ``import quatnav`` stays quick (a test checks them against that module's __all__).
+_ON_FIRST_USE = {"View": "_view", "view": "_view"}
 
 __all__ = [
     *_attitude.__all__,
@@ -23,5 +29,11 @@ __all__ = [
     *_kinematics.__all__,
     *_operations.__all__,
     *_threads.__all__,
-    *_view.__all__,
+    *_ON_FIRST_USE,
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _ON_FIRST_USE:
+        raise AttributeError(f"module 'quatnav' has no attribute {name!r}")
+    return getattr(importlib.import_module(f".{_ON_FIRST_USE[name]}", __name__), name)

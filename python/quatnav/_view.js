@@ -33,6 +33,35 @@
   let playing = false;
   let last = null;
 
+  // the cursors: lines over the plots, placed from each subplot's x range and area
+  // (a plotly shape would redraw every plotted sample at each move)
+  const cursors = spec.subplots.map(([subplot, axis]) => {
+    const line = document.createElement("div");
+    line.className = "cursor";
+    document.body.appendChild(line);
+    return { line, subplot, axis };
+  });
+
+  function drawCursors() {
+    for (const c of cursors) {
+      const box = plots.querySelector(`.nsewdrag[data-subplot="${c.subplot}"]`).getBoundingClientRect();
+      const [lo, hi] = plots.layout[c.axis].range;
+      const x = box.left + ((time - lo) / (hi - lo)) * box.width;
+      c.line.style.display = x >= box.left && x <= box.right ? "block" : "none";
+      c.line.style.left = `${x + window.scrollX}px`;
+      c.line.style.top = `${box.top + window.scrollY}px`;
+      c.line.style.height = `${box.height}px`;
+    }
+  }
+
+  // the time a cursor marks, read back from where it is drawn
+  function cursorTime(c) {
+    const box = plots.querySelector(`.nsewdrag[data-subplot="${c.subplot}"]`).getBoundingClientRect();
+    const [lo, hi] = plots.layout[c.axis].range;
+    const x = parseFloat(c.line.style.left) - window.scrollX;
+    return lo + ((x - box.left) / box.width) * (hi - lo);
+  }
+
   // the last sample at or before `at` (the first sample before the first time)
   function sampleAt(at) {
     let lo = 0;
@@ -68,12 +97,7 @@
       sample = k;
       place(k);
     }
-    const cursors = {};
-    spec.plots.layout.shapes.forEach((_, i) => {
-      cursors[`shapes[${i}].x0`] = time;
-      cursors[`shapes[${i}].x1`] = time;
-    });
-    Plotly.relayout(plots, cursors);
+    drawCursors();
     slider.value = time;
     readout.textContent =
       `t ${time.toFixed(3)} s  ` +
@@ -116,6 +140,7 @@
     speed = Number(e.target.value);
   });
   plots.on("plotly_click", (e) => seek(e.points[0].x));
+  plots.on("plotly_afterplot", drawCursors); // after a zoom, a pan or a resize
   seek(t[0]);
 
   // for scripts and tests: the replay's time and sample, and the body as drawn
@@ -130,7 +155,7 @@
       time,
       sample,
       playing,
-      cursors: plots.layout.shapes.map((s) => s.x0),
+      cursors: cursors.map(cursorTime),
       body: spec.body.map((part) => {
         const d = scene.data[part.trace];
         return { points: part.points, x: Array.from(d.x), y: Array.from(d.y), z: Array.from(d.z) };

@@ -50,7 +50,7 @@ _FACES = np.array([[0, 1, 2], [0, 2, 3], [4, 5, 2]])  # left wing, right wing, f
 _FACE_COLORS = ["#9aa7b8", "#9aa7b8", "#e38d2c"]
 _AXIS_LENGTH = 1.3
 _AXIS_COLORS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4"}
-_GRID_DOWN = 0.9  # the reference grid's plane, below the body
+_GRID_DOWN = 1.45  # the reference grid's plane, below the body
 _HALF_WIDTH = 1.6  # of the scene's cube
 
 
@@ -234,22 +234,25 @@ def _scene_figure(go: Any) -> Any:
             hoverinfo="skip",
         ),
         go.Scatter3d(
-            x=[0, 1.45],
+            x=[0, 1.5],
             y=[0, 0],
             z=[down, down],
-            mode="lines",
+            mode="lines+text",
+            text=["", "N"],
             line={"color": "black", "width": 6},
+            textfont={"size": 18, "color": "black"},
             name="north",
             hoverinfo="skip",
         ),
         go.Scatter3d(
-            x=[1.7, 0],
-            y=[0, 1.7],
+            x=[0, 0],
+            y=[0, 1.5],
             z=[down, down],
-            mode="text",
-            text=["<b>N</b>", "E"],
-            textfont={"size": 18, "color": "black"},
-            name="compass",
+            mode="lines+text",
+            text=["", "E"],
+            line={"color": "#a0a0a0", "width": 3},
+            textfont={"size": 14, "color": "#707070"},
+            name="east",
             hoverinfo="skip",
         ),
         go.Mesh3d(
@@ -289,7 +292,7 @@ def _scene_figure(go: Any) -> Any:
         "zaxis": {"title": {"text": "down"}, "range": half[::-1], "showticklabels": False},
         "aspectmode": "cube",
         # from south-west, above; the camera's axes are the drawn ones (west is +y)
-        "camera": {"eye": {"x": -1.9, "y": 0.65, "z": 0.85}, "up": {"x": 0, "y": 0, "z": 1}},
+        "camera": {"eye": {"x": -1.9, "y": 0.7, "z": 0.55}, "up": {"x": 0, "y": 0, "z": 1}},
     }
     layout = {"scene": scene, "showlegend": False, "margin": {"l": 0, "r": 0, "t": 0, "b": 0}}
     return go.Figure(traces, layout)
@@ -306,18 +309,6 @@ def _plots_figure(go: Any, make_subplots: Any, s: _Samples, degrees: bool) -> An
     if rows == 2:
         fig.update_yaxes(title_text=f"body rate [{unit}/s]", row=2, col=1)
     fig.update_xaxes(title_text=s.time_label, row=rows, col=1)
-    for row in range(1, rows + 1):  # the cursors, moved by _view.js
-        suffix = "" if row == 1 else str(row)
-        fig.add_shape(
-            type="line",
-            xref=f"x{suffix}",
-            yref=f"y{suffix} domain",
-            x0=s.t[0],
-            x1=s.t[0],
-            y0=0,
-            y1=1,
-            line={"color": "black", "width": 1.5},
-        )
     fig.update_layout(
         hovermode="x",
         margin={"l": 60, "r": 10, "t": 30, "b": 50},
@@ -472,6 +463,8 @@ def _page(
         "body": body,
         "scene": json.loads(pio.to_json(_scene_figure(go))),
         "plots": json.loads(pio.to_json(_plots_figure(go, make_subplots, s, degrees))),
+        # the plots' subplots and x axes, where _view.js draws the cursors
+        "subplots": [["xy", "xaxis"], ["x2y2", "xaxis2"]][: len(s.channels) // 3],
         "config": {"displaylogo": False, "responsive": True},
     }
     return "".join(
@@ -498,6 +491,7 @@ h1 { font-size: 15px; font-weight: normal; margin: 0 0 6px; }
 #main { display: flex; height: 560px; }
 #scene { width: 42%; }
 #plots { flex: 1; }
+.cursor { position: absolute; border-left: 1.5px solid black; pointer-events: none; }
 </style>
 </head>
 <body>
