@@ -73,13 +73,18 @@ def test_page_is_self_contained() -> None:
 
 
 def test_page_of_a_long_log_is_decimated_and_small(tmp_path: Path) -> None:
-    t, q, w = coning(300_000, rate=800.0)
-    page = qn.view(q, tmp_path / "long.html", t=t, rates=w)
-    assert page.shown <= MAX_SAMPLES and page.total == 300_000
+    # random attitudes and rates: every run's extremes are distinct samples (the worst case)
+    rng = np.random.default_rng(3)
+    q, w = qn.random(300_000, rng=rng), rng.standard_normal((300_000, 3))
+    page = qn.view(q, tmp_path / "long.html", t=np.arange(300_000) / 800, rates=w)
+    assert 19_000 < page.shown <= MAX_SAMPLES and page.total == 300_000
     assert f"; {page.shown} of 300000 samples shown (per 196 samples:" in page.title
     assert f"<title>{page.title}</title>" in page.html
     size = (tmp_path / "long.html").stat().st_size
-    assert size == len(page.html.encode()) and size < 20 * MIB
+    assert size == len(page.html.encode()) and size < 10 * MIB  # for any length
+    # a smooth motion keeps fewer: its runs' extremes are mostly their ends
+    t, q, w = coning(300_000, rate=800.0)
+    assert qn.view(q, t=t, rates=w).shown == 4531
 
 
 def test_view_loads_on_first_use() -> None:
@@ -199,6 +204,7 @@ def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
         "--disable-background-networking",
         "--disable-component-update",
         "--disable-sync",
+        "--enable-unsafe-swiftshader",  # WebGL in software, without a GPU (our own page)
         "--window-size=1400,760",
         f"--user-data-dir={tmp_path_factory.mktemp('chromium')}",
     ):

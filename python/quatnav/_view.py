@@ -30,7 +30,7 @@ from ._convert import RATE, YPR, UsageError, choose, read_log, table, times
 
 __all__ = ["View", "view"]
 
-#: Most samples a page holds (`decimate`): about 10 MB with plotly's 4.7 MB bundle.
+#: Most samples a page holds (`decimate`): a page of at most about 8 MB, 4.7 MB of it plotly.js.
 MAX_SAMPLES = 20_000
 
 _SCRIPT = Path(__file__).with_name("_view.js")
