@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _attitude, _operations, vn
-from ._convert import RATE, YPR, UsageError, choose, read_log, table, times
+from ._convert import QUAT, RATE, YPR, UsageError, choose, read_log, table, times
 
 __all__ = ["View", "view"]
 
@@ -159,13 +159,13 @@ def _from_log(log: vn.Log, name: str, message: str | None, rate: float, degrees:
     records = log.messages[kind]
     cols = table(records, ["ypr", "quat"], degrees)  # yaw, pitch, roll as printed
     unit = "deg" if degrees else "rad"
-    angles = np.stack([cols[f"{a}_{unit}"] for a in YPR])
-    q = np.column_stack([cols[c] for c in ("qx", "qy", "qz", "qw")])
+    channels = np.stack([cols[f"{a}_{unit}"] for a in YPR])
+    q = np.column_stack([cols[c] for c in QUAT])
     if all(f in (records.dtype.names or ()) for f in RATE):
         rates = np.stack([records[f] for f in RATE]).astype(np.float64)
-        angles = np.concatenate([angles, np.degrees(rates) if degrees else rates])
+        channels = np.concatenate([channels, np.degrees(rates) if degrees else rates])
     t, label = times(log.time(kind), len(records), rate)
-    return _Samples(t, q, angles, f"{name}: {kind}, {len(records)} records", label)
+    return _Samples(t, q, channels, f"{name}: {kind}, {len(records)} records", label)
 
 
 def _from_arrays(
@@ -183,12 +183,12 @@ def _from_arrays(
     if t is None:
         if not (np.isfinite(rate) and rate > 0):
             raise UsageError(f"the sample rate must be a positive number, not {rate!r}")
-        times, label = np.arange(len(q)) / rate, f"time [s] at {rate:g} Hz"
+        seconds, label = np.arange(len(q)) / rate, f"time [s] at {rate:g} Hz"
     else:
-        times, label = np.asarray(t, dtype=np.float64), "time [s]"
-        if times.shape != (len(q),):
-            raise UsageError(f"times must be of shape {(len(q),)}, not {times.shape}")
-    return _Samples(times, q, channels, f"{len(q)} attitudes", label)
+        seconds, label = np.asarray(t, dtype=np.float64), "time [s]"
+        if seconds.shape != (len(q),):
+            raise UsageError(f"times must be of shape {(len(q),)}, not {seconds.shape}")
+    return _Samples(seconds, q, channels, f"{len(q)} attitudes", label)
 
 
 def _check(s: _Samples) -> None:
