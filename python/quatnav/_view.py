@@ -303,7 +303,7 @@ def _plots_figure(go: Any, make_subplots: Any, s: _Samples, degrees: bool) -> An
     fig = make_subplots(rows=rows, cols=1, shared_xaxes=True, vertical_spacing=0.08)
     names = ["yaw", "pitch", "roll", "x (roll axis)", "y (pitch axis)", "z (yaw axis)"]
     for c in range(len(s.channels)):  # x and y are the page's samples (_view.js)
-        fig.add_trace(go.Scattergl(name=names[c], mode="lines", line={"width": 1}), c // 3 + 1, 1)
+        fig.add_trace(go.Scatter(name=names[c], mode="lines", line={"width": 1}), c // 3 + 1, 1)
     unit = "deg" if degrees else "rad"
     fig.update_yaxes(title_text=f"angle [{unit}]", row=1, col=1)
     if rows == 2:
