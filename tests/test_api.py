@@ -16,11 +16,21 @@ import numpy as np
 import pytest
 
 import quatnav as qn
-from quatnav import _api, _attitude, _euler, _ext, _kinematics, _operations, _threads, interop
+from quatnav import (
+    _api,
+    _attitude,
+    _euler,
+    _ext,
+    _kinematics,
+    _operations,
+    _threads,
+    _view,
+    interop,
+)
 
-PUBLIC = [getattr(qn, name) for name in qn.__all__] + [
-    getattr(interop, name) for name in interop.__all__
-]
+# the attitude math (quatnav.view, which writes a page, is tested in tests/test_view.py)
+MATH = [name for name in qn.__all__ if name not in qn._ON_FIRST_USE]
+PUBLIC = [getattr(qn, name) for name in MATH] + [getattr(interop, name) for name in interop.__all__]
 ARRAY_FUNCTIONS = [f for f in PUBLIC if "Array" in str(inspect.signature(f).return_annotation)]
 
 
@@ -111,7 +121,7 @@ def test_out_checked(rng: np.random.Generator, name: str) -> None:
 
 
 def test_public_names_declared_once() -> None:
-    modules = (_attitude, _euler, _kinematics, _operations, _threads)
+    modules = (_attitude, _euler, _kinematics, _operations, _threads, _view)
     names = [name for m in modules for name in m.__all__]
     assert qn.__all__ == names
     assert len(set(names)) == len(names)
@@ -217,7 +227,7 @@ def expected_shapes(funcs: list[Callable[..., Any]]) -> str:
 
 
 ROWS = readme_rows()
-PUBLIC_NAMES = {name for name in qn.__all__ if callable(getattr(qn, name))}
+PUBLIC_NAMES = {name for name in MATH if callable(getattr(qn, name))}
 
 
 def test_readme_has_the_function_tables() -> None:

@@ -30,7 +30,7 @@ distributed = pytest.importorskip("dask.distributed")
 qd = pytest.importorskip("quatnav.dask")
 
 # quatnav functions that are no array maps (nothing to do on dask arrays)
-NOT_ARRAY_FUNCTIONS = {"get_num_threads", "set_num_threads"}
+NOT_ARRAY_FUNCTIONS = {"get_num_threads", "set_num_threads", *qn._ON_FIRST_USE}
 
 
 @pytest.fixture(scope="module")

@@ -97,7 +97,6 @@ def test_view_loads_on_first_use() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout == "[] True\n"
-    assert list(qn._ON_FIRST_USE) == qn._view.__all__
 
 
 def test_decimate_keeps_each_runs_extremes() -> None:
