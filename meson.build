@@ -68,6 +68,8 @@ py.install_sources(
   'python/quatnav/dask.py',
   'python/quatnav/simulate.py',
   'python/quatnav/ros.py',
+  'python/quatnav/_view.py',
+  'python/quatnav/_view.js',
   'python/quatnav/py.typed',
   subdir: 'quatnav',
 )

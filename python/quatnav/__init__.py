@@ -6,6 +6,9 @@ vectors, ``v_body = C @ v_ref``; yaw, pitch and roll are the 3-2-1 sequence, in
 radians unless ``degrees=True``. See docs/CONVENTIONS.md.
 """
 
+import importlib
+from typing import Any
+
 # The package's public names are those of its modules' __all__, each declared once there.
 from . import _attitude, _euler, _kinematics, _operations, _threads
 from ._attitude import *
@@ -16,10 +19,21 @@ from ._threads import *
 
 __version__ = "0.1.0"
 
+#: Names whose module loads on first use, with the log readers it needs, so that
+#: ``import quatnav`` stays quick (a test checks them against that module's __all__).
+_ON_FIRST_USE = {"View": "_view", "view": "_view"}
+
 __all__ = [
     *_attitude.__all__,
     *_euler.__all__,
     *_kinematics.__all__,
     *_operations.__all__,
     *_threads.__all__,
+    *_ON_FIRST_USE,
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _ON_FIRST_USE:
+        raise AttributeError(f"module 'quatnav' has no attribute {name!r}")
+    return getattr(importlib.import_module(f".{_ON_FIRST_USE[name]}", __name__), name)
