@@ -3,8 +3,10 @@ PYTHON ?= python3
 CC ?= cc
 VENV := .venv
 PY := $(VENV)/bin/python
-# the build requirements of pyproject.toml, for the editable install
+# the build requirements of pyproject.toml, for the editable install and make dist; and
+# the tools that make dist runs (python -m build, auditwheel with patchelf)
 BUILD_DEPS := "meson-python>=0.15" "meson>=1.1" ninja "numpy>=2.0"
+DIST_TOOLS := "build>=1.0" "auditwheel>=6.0" "patchelf>=0.17"
 # what make bench compares against besides scipy (the [bench] extra of pyproject.toml)
 BENCH_DEPS := "numpy-quaternion>=2022" "quaternionic>=1.0" "rowan>=1.3"
 
@@ -23,18 +25,38 @@ export QUATNAV_VECTORNAV_DATA
 # meson-python's editable install calls meson and ninja from the environment
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all venv demo docs test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
+.PHONY: all venv dist demo docs test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
 
 all: venv
 
 venv: $(VENV)/.installed
 
-$(VENV)/.installed: pyproject.toml meson.build
+# the development environment: the build tools, then quatnav installed editable (it
+# rebuilds itself on import after a change of its C)
+$(VENV)/.tools: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q $(BUILD_DEPS)
+	$(PY) -m pip install -q $(BUILD_DEPS) $(DIST_TOOLS)
+	touch $@
+
+$(VENV)/.installed: $(VENV)/.tools meson.build
 	$(PY) -m pip install -q --no-build-isolation -e '.[test]'
 	touch $@
+
+# make dist: the sdist (of the last commit: meson-python takes it from git) and the wheel
+# (of the working tree, so that make test tests what is there), by python -m build; the
+# wheel repaired by auditwheel to the manylinux tag its symbols allow.
+DIST := build/dist
+WHEEL_SOURCES := $(shell git ls-files c python meson.build pyproject.toml README.md 2>/dev/null)
+$(DIST)/.built: $(VENV)/.tools $(WHEEL_SOURCES)
+	rm -rf $(DIST)
+	$(PY) -m build --no-isolation --sdist --wheel --outdir $(DIST)/built .
+	$(PY) -m auditwheel repair --wheel-dir $(DIST) $(DIST)/built/*.whl
+	mv $(DIST)/built/*.tar.gz $(DIST)/ && rm -rf $(DIST)/built
+	touch $@
+
+dist: $(DIST)/.built
+	@ls $(DIST)
 
 # The main job on the sample that ships with the project (made by `quatnav simulate`,
 # see tests/test_simulate.py), then the worked example of AN002.
@@ -45,22 +67,11 @@ demo: venv
 	$(VENV)/bin/quatnav info $(SAMPLE)
 	$(VENV)/bin/quatnav convert $(SAMPLE) -o $(DEMO_OUT)/attitude.csv --to ypr,quat,rate
 	$(VENV)/bin/quatnav plot $(SAMPLE) -o $(DEMO_OUT)/attitude.png --rate 50
+	$(VENV)/bin/quatnav view $(SAMPLE) -o $(DEMO_OUT)/view.html --rate 50
 	@head -4 $(DEMO_OUT)/attitude.csv
 	$(PY) examples/an002_demo.py
 
-# The documentation site: Sphinx from docs/ (the markdown pages, the numpydoc docstrings,
-# the command line from its parser, examples run during the build) into build/docs/html;
-# any warning fails it. The [docs] extra of pyproject.toml is installed first.
-DOCS_OUT := build/docs
-$(VENV)/.docs-installed: $(VENV)/.installed pyproject.toml
-	$(PY) -m pip install -q --no-build-isolation -e '.[docs]'
-	touch $@
-
-docs: $(VENV)/.docs-installed
-	$(VENV)/bin/sphinx-build -W --keep-going -q -b html -d $(DOCS_OUT)/doctrees docs $(DOCS_OUT)/html
-	@echo "docs: $(DOCS_OUT)/html/index.html"
-
-test: test-c fuzz test-py
+test: test-c fuzz test-py docs
 
 # The C core alone, strict C99, under AddressSanitizer and UndefinedBehaviorSanitizer: the
 # core compiled once for each build of the tests (with every vector backend of the build; with
@@ -83,15 +94,17 @@ $(BUILD)/attitude_tsan.o: $(CORE_DEPS)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include -c c/src/attitude/attitude.c -o $@
 
+# the tests compiled once, linked with each build of the core
 ATTITUDE_TEST := c/tests/attitude/test_attitude.c $(wildcard c/tests/*.h c/tests/attitude/*.h)
-$(BUILD)/test_attitude: $(ATTITUDE_TEST) $(BUILD)/attitude.o
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude.o -lm -o $@
+$(BUILD)/test_attitude_main.o: $(ATTITUDE_TEST) c/include/quatnav.h
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) $(CSAN) -Ic/include -c $< -o $@
 
-$(BUILD)/test_attitude_avx2: $(ATTITUDE_TEST) $(BUILD)/attitude_avx2.o
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude_avx2.o -lm -o $@
+$(BUILD)/test_attitude: $(BUILD)/test_attitude_main.o $(BUILD)/attitude.o
+	$(CC) $(CSAN) $^ -lm -o $@
 
-$(BUILD)/test_attitude_scalar: $(ATTITUDE_TEST) $(BUILD)/attitude_scalar.o
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include $< $(BUILD)/attitude_scalar.o -lm -o $@
+$(BUILD)/test_attitude_%: $(BUILD)/test_attitude_main.o $(BUILD)/attitude_%.o
+	$(CC) $(CSAN) $^ -lm -o $@
 
 # the protocol's tests, also on the portable line scan (QN_NO_SIMD)
 VN_TEST := c/tests/vn/test_vn.c $(wildcard c/tests/*.h c/tests/vn/*.h) $(VN_DEPS)
@@ -111,9 +124,11 @@ $(BUILD)/test_threads_tsan: $(THREADS_TEST) $(BUILD)/attitude_tsan.o
 	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -Ic/include $< $(VN_SRC) $(BUILD)/attitude_tsan.o \
 	    -lm -pthread -o $@
 
+# at -O0: it includes the whole core (to reach its static functions), which the sanitizers
+# make 2.5 minutes of a core to compile at -O1 and 1 at -O0; the test itself runs 3 s
 $(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
-	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/simd/test_elementary.c -lm -o $@
+	$(CC) $(CSTRICT) $(CSAN:-O1=-O0) -Ic/include c/tests/simd/test_elementary.c -lm -o $@
 
 # NEON (AArch64) through qemu-user, where the cross compiler and qemu are installed
 # (Debian packages gcc-aarch64-linux-gnu and qemu-user-static); skipped, saying so, otherwise.
@@ -129,18 +144,21 @@ test-neon:
 	    $(QEMU_AARCH64) $(BUILD)/test_elementary_neon tests/reference/data; \
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
-# built two at a time: under the sanitizers the core takes a minute or two to compile
-C_TESTS := $(addprefix $(BUILD)/,test_attitude test_attitude_avx2 test_attitude_scalar \
-    test_elementary test_vn test_vn_portable test_threads test_threads_tsan)
+# built two at a time: under the sanitizers the core with its vector kernels takes two
+# minutes of a core to compile. The AVX2-only build is one of them; it differs from the
+# full build only on a CPU with AVX-512, so it is built and run only there.
+HAS_AVX512 := $(shell grep -qw avx512f /proc/cpuinfo 2>/dev/null && echo yes)
+C_TESTS := $(addprefix $(BUILD)/,test_attitude test_attitude_scalar \
+    test_elementary test_vn test_vn_portable test_threads test_threads_tsan \
+    $(if $(HAS_AVX512),test_attitude_avx2))
 test-c:
 	@$(MAKE) --no-print-directory -j2 $(C_TESTS)
 	@$(MAKE) --no-print-directory test-neon
 	$(BUILD)/test_attitude tests/reference/data
 	$(BUILD)/test_threads
 	$(BUILD)/test_threads_tsan | tail -1
-	@if grep -qw avx512f /proc/cpuinfo 2>/dev/null; then \
-	    $(BUILD)/test_attitude_avx2 tests/reference/data | tail -1; \
-	else echo "test_attitude_avx2: built; not run, as this CPU has no AVX-512 (test_attitude ran AVX2)"; fi
+	@$(if $(HAS_AVX512),$(BUILD)/test_attitude_avx2 tests/reference/data | tail -1, \
+	    echo "test_attitude_avx2: not built, as this CPU has no AVX-512 (test_attitude ran AVX2)")
 	$(BUILD)/test_attitude_scalar tests/reference/data | tail -1
 	$(BUILD)/test_elementary tests/reference/data
 	@if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then $(BUILD)/test_vn "$(QUATNAV_VECTORNAV_DATA)" && \
@@ -169,17 +187,18 @@ $(BUILD)/fuzz_%: c/fuzz/fuzz_%.c c/fuzz/fuzz_vn_checks.h $(VN_DEPS)
 	@mkdir -p $(BUILD)
 	$(CLANG) $(FUZZ_FLAGS) $< $(VN_SRC) -o $@
 
+# two targets at a time, one a core
+FUZZ_RUNS := $(addprefix fuzz-run-,$(FUZZ_TARGETS))
 fuzz:
-	@if command -v $(CLANG) >/dev/null 2>&1; then \
-	    $(MAKE) --no-print-directory $(addprefix $(BUILD)/,$(FUZZ_TARGETS)) && \
-	    for t in $(FUZZ_TARGETS); do \
-	        mkdir -p $(BUILD)/fuzz-corpus/$$t && \
-	        $(BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) $(FUZZ_RUN) $(BUILD)/fuzz-corpus/$$t \
-	            c/fuzz/corpus/$${t%_portable} > $(BUILD)/fuzz.log 2>&1; rc=$$?; \
-	        if [ $$rc -ne 0 ]; then tail -40 $(BUILD)/fuzz.log; exit $$rc; fi; \
-	        echo "$$t: $$(grep -E 'DONE|^Done' $(BUILD)/fuzz.log | tr -s ' ' | tr '\n' ' ')"; \
-	    done; \
+	@if command -v $(CLANG) >/dev/null 2>&1; then $(MAKE) --no-print-directory -j2 $(FUZZ_RUNS); \
 	else echo "fuzz: $(CLANG) not found (Debian package clang); the fuzzing step is skipped"; fi
+
+fuzz-run-%: $(BUILD)/%
+	@mkdir -p $(BUILD)/fuzz-corpus/$*
+	@$(BUILD)/$* -max_total_time=$(FUZZ_SECONDS) $(FUZZ_RUN) $(BUILD)/fuzz-corpus/$* \
+	    c/fuzz/corpus/$(patsubst %_portable,%,$*) > $(BUILD)/$*.log 2>&1 || \
+	    { tail -40 $(BUILD)/$*.log; exit 1; }
+	@echo "$*: $$(grep -E 'DONE|^Done' $(BUILD)/$*.log | tr -s ' ' | tr '\n' ' ')"
 
 fuzz-long:
 	$(MAKE) fuzz FUZZ_SECONDS=3600
@@ -215,13 +234,36 @@ fuzz-merge: $(addprefix $(BUILD)/,$(FUZZ_TARGETS))
 	    echo "$$t: $$(ls c/fuzz/corpus/$$t | wc -l) inputs"; \
 	done
 
-test-py: venv lint
-	$(PY) -m pytest -q
-	$(PY) -m pytest -q --doctest-modules --pyargs quatnav
+# The Python tests run against the wheel of make dist, installed with its test extra into a
+# virtual environment of its own that has no build tools, not against the source tree.
+TEST_VENV := build/test-venv
+TPY := $(TEST_VENV)/bin/python
+$(TEST_VENV)/.installed: $(DIST)/.built pyproject.toml
+	@[ -x $(TPY) ] || { $(PYTHON) -m venv $(TEST_VENV) && $(TPY) -m pip install -q --upgrade pip; }
+	$(TPY) -m pip install -q --force-reinstall --no-deps $(DIST)/*.whl
+	$(TPY) -m pip install -q "$$(ls $(DIST)/*.whl)[test]"
+	touch $@
 
-lint: venv
-	$(VENV)/bin/ruff check python tests bench examples
-	$(VENV)/bin/ruff format --check python tests bench examples
+test-py: $(TEST_VENV)/.installed lint
+	@cd / && $(abspath $(TPY)) -c "import quatnav; print('testing', quatnav.__file__)"
+	$(TPY) -m pytest -q -n auto
+	$(TPY) -m pytest -q --doctest-modules --pyargs quatnav
+
+lint: $(TEST_VENV)/.installed
+	$(TEST_VENV)/bin/ruff check python tests bench examples docs
+	$(TEST_VENV)/bin/ruff format --check python tests bench examples docs
+
+# The documentation site: Sphinx from docs/ (the markdown pages, the numpydoc docstrings of
+# the installed wheel, the command line from its parser, examples run during the build) into
+# build/docs/html; any warning fails it. The [docs] extra is installed into the test venv.
+DOCS_OUT := build/docs
+$(TEST_VENV)/.docs-installed: $(TEST_VENV)/.installed pyproject.toml
+	$(TPY) -m pip install -q "$$(ls $(DIST)/*.whl)[docs]"
+	touch $@
+
+docs: $(TEST_VENV)/.docs-installed
+	$(TEST_VENV)/bin/sphinx-build -W --keep-going -q -b html -d $(DOCS_OUT)/doctrees docs $(DOCS_OUT)/html
+	@echo "docs: $(DOCS_OUT)/html/index.html"
 
 bench: venv
 	$(PY) -m pip install -q $(BENCH_DEPS)
