@@ -10,7 +10,9 @@ project(
 py = import('python').find_installation(pure: false)
 numpy_dep = dependency('numpy')
 m_dep = meson.get_compiler('c').find_library('m', required: false)
-threads_dep = dependency('threads')
+# the thread layer (python/quatnav/_ext/threads.c) calls POSIX threads, except on Windows,
+# where it calls Win32's: MinGW's pthreads would tie the module to libwinpthread-1.dll
+threads_dep = host_machine.system() == 'windows' ? declare_dependency() : dependency('threads')
 
 # The C core (c/), compiled into the extension; the binding adds no math.
 core_inc = include_directories('c/include')

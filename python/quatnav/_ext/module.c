@@ -1,6 +1,7 @@
 /*
  * module.c — the quatnav._ext module: its definition, numpy's C API imported
- * once for every file, and the registration of each file's part (module.h).
+ * once for every file, the registration of each file's part (module.h), and
+ * set_num_threads (the thread layer, threads.c, is plain C).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -12,6 +13,7 @@
 #include <string.h>
 
 #include "module.h"
+#include "threads.h"
 
 int qn_py_add_type(PyObject *m, const char *qualname, int size, const char *doc, void *init,
                    void *dealloc, PyMethodDef *methods)
@@ -40,15 +42,35 @@ PyObject *qn_py_on_bytes(PyObject *self, PyObject *args,
     return r;
 }
 
+static PyObject *set_num_threads(PyObject *self, PyObject *args)
+{
+    int n;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "i", &n))
+        return NULL;
+    if (n < 1) {
+        PyErr_SetString(PyExc_ValueError, "the number of threads must be at least 1");
+        return NULL;
+    }
+    qn_threads_set(n);
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"set_num_threads", set_num_threads, METH_VARARGS,
+     "set_num_threads(n): threads for large gufunc loops and parses (use quatnav.set_num_threads)."},
+    {NULL, NULL, 0, NULL},
+};
+
 static int (*const parts[])(PyObject *m) = {
-    qn_py_add_gufuncs,   qn_py_add_threads,   qn_py_add_vn_reader,
-    qn_py_add_vn_stream, qn_py_add_vn_writer, qn_py_add_vn_tables,
+    qn_py_add_gufuncs,   qn_py_add_vn_reader, qn_py_add_vn_stream,
+    qn_py_add_vn_writer, qn_py_add_vn_tables,
 };
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_ext",
     "The quatnav C core for Python: gufuncs and the VectorNav parser; use quatnav instead.", -1,
-    NULL, NULL, NULL, NULL, NULL,
+    methods, NULL, NULL, NULL, NULL,
 };
 
 PyMODINIT_FUNC PyInit__ext(void)

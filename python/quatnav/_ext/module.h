@@ -8,7 +8,6 @@
 #include <Python.h>
 
 int qn_py_add_gufuncs(PyObject *m);   /* gufuncs.c: the gufuncs, batch_isa */
-int qn_py_add_threads(PyObject *m);   /* threads.c: set_num_threads */
 int qn_py_add_vn_reader(PyObject *m); /* vn_reader.c: VnReader */
 int qn_py_add_vn_stream(PyObject *m); /* vn_stream.c: VnStream */
 int qn_py_add_vn_writer(PyObject *m); /* vn_writer.c: checksum8, crc16, binary_packet */

@@ -2,8 +2,12 @@
  * threads.c — the extension's one thread layer: the thread count, threads
  * started and joined for each call (no pool to keep alive, nothing left
  * behind), and the two ways work is shared out (threads.h). The platform's
- * thread calls are all here, so that another backend replaces this file's
- * three primitives (start, join, lock) and nothing else.
+ * thread calls are all here, in three primitives (start and join a thread, a
+ * lock): Win32 on Windows (MSVC, the compiler of the standard Windows Python,
+ * has no pthreads; MinGW's would tie the module to libwinpthread's DLL), POSIX
+ * elsewhere (Linux, macOS, the BSDs). C11 <threads.h> would be a third
+ * spelling of the same, missing from macOS and older MSVC. No Python here: the
+ * layer builds and is tested in C alone (c/tests/ext/test_ext_layers.c).
  *
  * Results never depend on the number of threads: the gufunc loops compute
  * every element from its own input alone, and the pieces of a parse are
@@ -11,12 +15,23 @@
  */
 #include "threads.h"
 
-#include <pthread.h>
 #include <signal.h>
+
+#ifdef _WIN32
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#include <process.h>
+typedef HANDLE thread_handle;
+typedef SRWLOCK thread_lock;
+#else
+#include <pthread.h>
+typedef pthread_t thread_handle;
+typedef pthread_mutex_t thread_lock;
+#endif
 
 #define QN_PARALLEL_MIN 65536 /* elements: ~0.1-1 ms of work, against ~30 us to start a thread */
 
-/* written under the GIL, read by loops that run without it */
+/* written by set_num_threads under the GIL, read by loops that run without it */
 static volatile sig_atomic_t num_threads = 1;
 
 int qn_threads_default(void)
@@ -24,22 +39,98 @@ int qn_threads_default(void)
     return (int)num_threads;
 }
 
-/* ---- the primitive: fn(ctx, k) for k in [0, n) on n threads ---- */
+void qn_threads_set(int n)
+{
+    num_threads = n < 1 ? 1 : n > QN_THREADS_MAX ? QN_THREADS_MAX : n;
+}
+
+/* ---- the platform's primitives ---- */
 
 typedef struct {
     void (*fn)(void *ctx, int k);
     void *ctx;
     int k;
-    pthread_t thread;
+    thread_handle thread;
     int started;
 } member;
 
+#ifdef _WIN32
+static unsigned __stdcall run_member(void *arg)
+{
+    member *m = arg;
+    m->fn(m->ctx, m->k);
+    return 0;
+}
+
+/* _beginthreadex rather than CreateThread: the C runtime set up for the thread */
+static int thread_start(member *m)
+{
+    const uintptr_t h = _beginthreadex(NULL, 0, run_member, m, 0, NULL);
+    m->thread = (HANDLE)h;
+    return h != 0;
+}
+
+static void thread_join(member *m)
+{
+    WaitForSingleObject(m->thread, INFINITE);
+    CloseHandle(m->thread);
+}
+
+/* an SRW lock needs no destroy and cannot fail to initialize */
+static int lock_init(thread_lock *l)
+{
+    InitializeSRWLock(l);
+    return 1;
+}
+static void lock_take(thread_lock *l)
+{
+    AcquireSRWLockExclusive(l);
+}
+static void lock_release(thread_lock *l)
+{
+    ReleaseSRWLockExclusive(l);
+}
+static void lock_destroy(thread_lock *l)
+{
+    (void)l;
+}
+#else
 static void *run_member(void *arg)
 {
     member *m = arg;
     m->fn(m->ctx, m->k);
     return NULL;
 }
+
+static int thread_start(member *m)
+{
+    return pthread_create(&m->thread, NULL, run_member, m) == 0;
+}
+
+static void thread_join(member *m)
+{
+    pthread_join(m->thread, NULL);
+}
+
+static int lock_init(thread_lock *l)
+{
+    return pthread_mutex_init(l, NULL) == 0;
+}
+static void lock_take(thread_lock *l)
+{
+    pthread_mutex_lock(l);
+}
+static void lock_release(thread_lock *l)
+{
+    pthread_mutex_unlock(l);
+}
+static void lock_destroy(thread_lock *l)
+{
+    pthread_mutex_destroy(l);
+}
+#endif
+
+/* ---- fn(ctx, k) for k in [0, n) on n threads ---- */
 
 /* fn(ctx, 0) on the calling thread, fn(ctx, k) for 0 < k < n on threads of
  * their own; when a thread cannot be had, the calling thread runs its k
@@ -54,12 +145,12 @@ static void run_team(int n, void (*fn)(void *ctx, int k), void *ctx)
         team[k].fn = fn;
         team[k].ctx = ctx;
         team[k].k = k;
-        team[k].started = pthread_create(&team[k].thread, NULL, run_member, &team[k]) == 0;
+        team[k].started = thread_start(&team[k]);
     }
     fn(ctx, 0);
     for (k = 1; k < n; k++) {
         if (team[k].started)
-            pthread_join(team[k].thread, NULL);
+            thread_join(&team[k]);
         else
             fn(ctx, k);
     }
@@ -105,16 +196,16 @@ typedef struct {
     void (*back)(void *ctx, int k);
     void *ctx;
     int next_front, end_back; /* the pieces not taken yet: [next_front, end_back) */
-    pthread_mutex_t lock;
+    thread_lock lock;
 } shared_pieces;
 
 /* the next piece from the back or the front, or -1 when none is left */
 static int take(shared_pieces *s, int from_back)
 {
     int k;
-    pthread_mutex_lock(&s->lock);
+    lock_take(&s->lock);
     k = s->next_front == s->end_back ? -1 : from_back ? --s->end_back : s->next_front++;
-    pthread_mutex_unlock(&s->lock);
+    lock_release(&s->lock);
     return k;
 }
 
@@ -136,7 +227,7 @@ int qn_threads_share(int n, int threads, int (*front)(void *ctx, int k),
 {
     shared_pieces s;
     int k;
-    if (threads < 2 || pthread_mutex_init(&s.lock, NULL) != 0) {
+    if (threads < 2 || !lock_init(&s.lock)) {
         for (k = 0; k < n;)
             if (!front(ctx, k++))
                 break;
@@ -148,33 +239,6 @@ int qn_threads_share(int n, int threads, int (*front)(void *ctx, int k),
     s.next_front = 0;
     s.end_back = n;
     run_team(threads, run_shared_pieces, &s);
-    pthread_mutex_destroy(&s.lock);
+    lock_destroy(&s.lock);
     return s.next_front;
-}
-
-/* ---- the count, from Python ---- */
-
-static PyObject *set_num_threads(PyObject *self, PyObject *args)
-{
-    int n;
-    (void)self;
-    if (!PyArg_ParseTuple(args, "i", &n))
-        return NULL;
-    if (n < 1) {
-        PyErr_SetString(PyExc_ValueError, "the number of threads must be at least 1");
-        return NULL;
-    }
-    num_threads = n > QN_THREADS_MAX ? QN_THREADS_MAX : n;
-    Py_RETURN_NONE;
-}
-
-static PyMethodDef methods[] = {
-    {"set_num_threads", set_num_threads, METH_VARARGS,
-     "set_num_threads(n): threads for large gufunc loops and parses (use quatnav.set_num_threads)."},
-    {NULL, NULL, 0, NULL},
-};
-
-int qn_py_add_threads(PyObject *m)
-{
-    return PyModule_AddFunctions(m, methods);
 }

@@ -1,17 +1,21 @@
 /*
  * threads.h — the extension's one thread layer (threads.c): the number of
  * threads and every way work is handed to them. No other file starts, joins
- * or locks anything.
+ * or locks anything. Plain C, no Python: Win32 threads on Windows, POSIX
+ * elsewhere.
  */
 #ifndef QUATNAV_THREADS_H
 #define QUATNAV_THREADS_H
-#include <Python.h>
 #include <stddef.h>
 
 #define QN_THREADS_MAX 64
 
-/* the number of threads set by set_num_threads (quatnav.set_num_threads) */
+/* the number of threads set by qn_threads_set (quatnav.set_num_threads); 1 at first */
 int qn_threads_default(void);
+
+/* the number of threads from now on, n limited to [1, QN_THREADS_MAX]; a loop
+ * that has started keeps the count it read */
+void qn_threads_set(int n);
 
 /* fn(ctx, begin, end) over [0, n) in contiguous pieces, on up to the set number
  * of threads (one below QN_PARALLEL_MIN elements a thread); returns when all are
@@ -27,7 +31,4 @@ void qn_parallel_for(size_t n, void (*fn)(void *ctx, size_t begin, size_t end), 
  * had, that is all of them. */
 int qn_threads_share(int n, int threads, int (*front)(void *ctx, int k),
                      void (*back)(void *ctx, int k), void *ctx);
-
-/* registers set_num_threads(n) in the module */
-int qn_py_add_threads(PyObject *m);
 #endif

@@ -270,6 +270,43 @@ void free_collected(collected *c)
     PyMem_RawFree(c);
 }
 
+/* the bytes a numpy array was handed, freed with it */
+static void free_capsule(PyObject *capsule)
+{
+    rows *r = PyCapsule_GetPointer(capsule, NULL);
+    rows_free(r);
+    PyMem_RawFree(r);
+}
+
+/* r's bytes as a uint8 array that owns them (r is left empty); NULL with an
+ * exception set on failure */
+static PyObject *rows_take(rows *r)
+{
+    npy_intp dims[1];
+    rows *owned = PyMem_RawMalloc(sizeof *owned);
+    PyObject *a, *capsule;
+    if (owned == NULL || !rows_fit(r)) {
+        PyMem_RawFree(owned);
+        return PyErr_NoMemory();
+    }
+    *owned = *r;
+    memset(r, 0, sizeof *r);
+    capsule = PyCapsule_New(owned, NULL, free_capsule);
+    if (capsule == NULL) {
+        rows_free(owned);
+        PyMem_RawFree(owned);
+        return NULL;
+    }
+    dims[0] = (npy_intp)owned->n;
+    a = PyArray_SimpleNewFromData(1, dims, NPY_UINT8, owned->p);
+    if (a == NULL || PyArray_SetBaseObject((PyArrayObject *)a, capsule) < 0) {
+        Py_XDECREF(a);
+        Py_DECREF(capsule);
+        return NULL;
+    }
+    return a;
+}
+
 PyObject *collected_dict(collected *c)
 {
     PyObject *result = PyDict_New(), *bins = PyList_New(0), *trailers = PyDict_New(), *rej;

@@ -2,32 +2,38 @@
  * vn_rows.c — the row buffers of vn_rows.h: 8-byte cells in the layout of
  * the structured arrays quatnav.vn returns, handed to numpy without a copy.
  *
- * Small ones grow with PyMem_Raw* (usable without the GIL). On Linux, from
- * MAPPED_ROWS bytes on, they get a mapping of their own, which mremap grows
- * without moving a byte (glibc's realloc copies: once a large buffer has been
- * freed it keeps buffers up to 32 MB in the heap), and which is asked for
- * transparent huge pages as numpy asks for its arrays of 4 MB and more
- * (numpy/_core/src/multiarray/alloc.c): fresh pages then fault in 2 MB at a
- * time instead of 4 kB, and first writes to the rows are a large part of a
- * parse.
+ * They grow with realloc, everywhere. On Linux, from MAPPED_ROWS bytes on,
+ * they get a mapping of their own instead, for speed alone (the bytes are the
+ * same): mremap grows it without moving a byte (glibc's realloc copies: once
+ * a large buffer has been freed it keeps buffers up to 32 MB in the heap),
+ * and it is asked for transparent huge pages as numpy asks for its arrays of
+ * 4 MB and more (numpy/_core/src/multiarray/alloc.c): fresh pages then fault
+ * in 2 MB at a time instead of 4 kB, and first writes to the rows are a large
+ * part of a parse. Elsewhere (Windows, macOS) there is no mremap to grow a
+ * block in place, and realloc is the whole story.
  */
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
+#if defined(__linux__) && !defined(_GNU_SOURCE)
+#define _GNU_SOURCE /* mremap */
+#endif
+#include "vn_rows.h"
 
-#define NPY_NO_DEPRECATED_API NPY_1_22_API_VERSION
-#define NO_IMPORT_ARRAY
-#define PY_ARRAY_UNIQUE_SYMBOL quatnav_ARRAY_API
-#include <numpy/arrayobject.h>
-
+#include <stdlib.h>
 #include <string.h>
 #ifdef __linux__
 #include <sys/mman.h>
 #include <unistd.h>
 #endif
 
-#include "vn_rows.h"
-
-#if defined(__linux__) && defined(MREMAP_MAYMOVE)
+/* not under ThreadSanitizer, which does not follow mremap (google/sanitizers#1099): a
+ * mapping that moved leaves its old pages' history behind, reported as races */
+#if defined(__SANITIZE_THREAD__) /* gcc */
+#define UNDER_TSAN
+#elif defined(__has_feature) /* clang */
+#if __has_feature(thread_sanitizer)
+#define UNDER_TSAN
+#endif
+#endif
+#if defined(__linux__) && defined(MREMAP_MAYMOVE) && !defined(UNDER_TSAN)
 #define MAPPED_ROWS (4u << 20)
 #endif
 
@@ -44,7 +50,7 @@ static int grow(rows *r, size_t cap)
         (void)madvise(p, cap, MADV_HUGEPAGE); /* a hint: without it the rows work the same */
         if (!r->mapped) {
             memcpy(p, r->p, r->n);
-            PyMem_RawFree(r->p);
+            free(r->p);
         }
         r->p = p;
         r->cap = cap;
@@ -52,7 +58,7 @@ static int grow(rows *r, size_t cap)
         return 1;
     }
 #endif
-    p = PyMem_RawRealloc(r->p, cap);
+    p = realloc(r->p, cap);
     if (p == NULL)
         return 0;
     r->p = p;
@@ -76,19 +82,10 @@ void rows_free(rows *r)
         return;
     }
 #endif
-    PyMem_RawFree(r->p);
+    free(r->p);
 }
 
-/* the bytes a numpy array was handed, freed with it */
-static void free_capsule(PyObject *capsule)
-{
-    rows *r = PyCapsule_GetPointer(capsule, NULL);
-    rows_free(r);
-    PyMem_RawFree(r);
-}
-
-/* r's bytes cut to size: 0 when out of memory (r is kept) */
-static int fit(rows *r)
+int rows_fit(rows *r)
 {
     unsigned char *p;
 #ifdef MAPPED_ROWS
@@ -100,37 +97,10 @@ static int fit(rows *r)
         return 1;
     }
 #endif
-    p = PyMem_RawRealloc(r->p, r->n ? r->n : 1);
+    p = realloc(r->p, r->n ? r->n : 1);
     if (p == NULL)
         return 0;
     r->p = p;
-    r->cap = r->n;
+    r->cap = r->n ? r->n : 1;
     return 1;
-}
-
-PyObject *rows_take(rows *r)
-{
-    npy_intp dims[1];
-    rows *owned = PyMem_RawMalloc(sizeof *owned);
-    PyObject *a, *capsule;
-    if (owned == NULL || !fit(r)) {
-        PyMem_RawFree(owned);
-        return PyErr_NoMemory();
-    }
-    *owned = *r;
-    memset(r, 0, sizeof *r);
-    capsule = PyCapsule_New(owned, NULL, free_capsule);
-    if (capsule == NULL) {
-        rows_free(owned);
-        PyMem_RawFree(owned);
-        return NULL;
-    }
-    dims[0] = (npy_intp)owned->n;
-    a = PyArray_SimpleNewFromData(1, dims, NPY_UINT8, owned->p);
-    if (a == NULL || PyArray_SetBaseObject((PyArrayObject *)a, capsule) < 0) {
-        Py_XDECREF(a);
-        Py_DECREF(capsule);
-        return NULL;
-    }
-    return a;
 }
