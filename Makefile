@@ -23,7 +23,7 @@ export QUATNAV_VECTORNAV_DATA
 # meson-python's editable install calls meson and ninja from the environment
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all venv demo test test-c test-neon test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
+.PHONY: all venv demo test test-c test-neon test-windows test-py fuzz fuzz-long fuzz-merge fuzz-coverage lint bench reference clean
 
 all: venv
 
@@ -103,19 +103,92 @@ $(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h 
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN) -Ic/include c/tests/simd/test_elementary.c -lm -o $@
 
-# NEON (AArch64) through qemu-user, where the cross compiler and qemu are installed
-# (Debian packages gcc-aarch64-linux-gnu and qemu-user-static); skipped, saying so, otherwise.
+# the extension's platform layers (python/quatnav/_ext: threads.c, Win32 or POSIX threads;
+# vn_rows.c, the row buffers) in C alone, under ASan/UBSan and TSan
+EXT := python/quatnav/_ext
+EXT_LAYERS := $(EXT)/threads.c $(EXT)/vn_rows.c
+EXT_LAYERS_TEST := c/tests/ext/test_ext_layers.c c/tests/check.h $(EXT_LAYERS) $(EXT)/threads.h \
+    $(EXT)/vn_rows.h
+$(BUILD)/test_ext_layers: $(EXT_LAYERS_TEST)
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) $(CSAN) -I$(EXT) $< $(EXT_LAYERS) -pthread -o $@
+
+$(BUILD)/test_ext_layers_tsan: $(EXT_LAYERS_TEST)
+	@mkdir -p $(BUILD)
+	$(CC) $(CSTRICT) -g -O1 -fsanitize=thread -I$(EXT) $< $(EXT_LAYERS) -pthread -o $@
+
+# Cross builds of the C tests (strict C99, -O2), each into a folder of its own and run by an
+# emulator: NEON (AArch64, static) under qemu-user in $(BUILD)/neon/, Windows (MinGW-w64) under
+# Wine in $(BUILD)/windows/. The batch functions are compared on CROSS_RANDOM random inputs
+# of each kind (still a chunk of every Euler sequence; a million natively): emulation is slow.
 AARCH64_CC ?= aarch64-linux-gnu-gcc
 QEMU_AARCH64 ?= qemu-aarch64-static
+MINGW_CC ?= x86_64-w64-mingw32-gcc
+# Debian's wine64 package alone (no wine wrapper) has its loader here
+WINE ?= $(firstword $(shell command -v wine wine64 2>/dev/null) /usr/lib/wine/wine64)
+CROSS_RANDOM ?= 20000
+CROSS_TESTS_neon := test_attitude test_elementary test_vn test_ext_layers
+# not test_elementary: it finds MinGW-w64's C library (libmingwex) wrong, and the core gives
+# the C library's sin and cos for |x| > QN_V_TRIG_MAX (sin(1e22) = 0.46, not -0.85)
+CROSS_TESTS_windows := test_attitude test_vn test_ext_layers
+
+# $(call cross_rules,FOLDER,COMPILER,LIBS,SUFFIX): the rules of one cross build (SUFFIX .exe
+# for Windows, which MinGW's gcc appends anyway)
+define cross_rules
+$(BUILD)/$(1)/attitude.o: $(CORE_DEPS)
+	@mkdir -p $$(@D)
+	$(2) $(CSTRICT) -O2 -Ic/include -c c/src/attitude/attitude.c -o $$@
+
+$(BUILD)/$(1)/test_attitude$(4): $(ATTITUDE_TEST) $(BUILD)/$(1)/attitude.o
+	$(2) $(CSTRICT) -O2 -Ic/include $$< $(BUILD)/$(1)/attitude.o -lm -o $$@
+
+$(BUILD)/$(1)/test_vn$(4): $(VN_TEST) $(BUILD)/$(1)/attitude.o
+	$(2) $(CSTRICT) -O2 -Ic/include $$< $(VN_SRC) $(BUILD)/$(1)/attitude.o -lm -o $$@
+
+$(BUILD)/$(1)/test_elementary$(4): c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_DEPS)
+	@mkdir -p $$(@D)
+	$(2) $(CSTRICT) -O2 -Ic/include $$< -lm -o $$@
+
+$(BUILD)/$(1)/test_ext_layers$(4): $(EXT_LAYERS_TEST)
+	@mkdir -p $$(@D)
+	$(2) $(CSTRICT) -O2 -I$(EXT) $$< $(EXT_LAYERS) $(3) -o $$@
+endef
+$(eval $(call cross_rules,neon,$(AARCH64_CC) -static,-pthread,))
+$(eval $(call cross_rules,windows,$(MINGW_CC),,.exe))
+
+# $(call run_cross,FOLDER,RUNNER,SUFFIX): the cross-built tests of FOLDER run by RUNNER, each
+# test's last line shown (its whole end when it fails), its exit status kept
+define run_cross
+$(MAKE) --no-print-directory -s -j2 $(patsubst %,$(BUILD)/$(1)/%$(3),$(CROSS_TESTS_$(1))) && \
+run() { t=$$1; shift; "$$@" > $(BUILD)/$(1)/$$t.log 2>&1; rc=$$?; \
+    if [ $$rc -ne 0 ]; then tail -30 $(BUILD)/$(1)/$$t.log; fi; \
+    echo "$(1)/$$t: $$(tail -1 $(BUILD)/$(1)/$$t.log)"; return $$rc; } && \
+run test_attitude $(2) $(BUILD)/$(1)/test_attitude$(3) tests/reference/data $(CROSS_RANDOM) && \
+$(if $(filter test_elementary,$(CROSS_TESTS_$(1))),\
+    run test_elementary $(2) $(BUILD)/$(1)/test_elementary$(3) tests/reference/data, \
+    echo "$(1)/test_elementary: not run (the C library's sin and cos, see CROSS_TESTS_$(1))") && \
+if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then \
+    run test_vn $(2) $(BUILD)/$(1)/test_vn$(3) "$(QUATNAV_VECTORNAV_DATA)"; \
+else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-100 capture tests skipped" && \
+    run test_vn $(2) $(BUILD)/$(1)/test_vn$(3); fi && \
+run test_ext_layers $(2) $(BUILD)/$(1)/test_ext_layers$(3)
+endef
+
+# NEON where the cross compiler and qemu are installed (Debian packages gcc-aarch64-linux-gnu
+# and qemu-user-static); skipped, saying so, otherwise.
 test-neon:
 	@if command -v $(AARCH64_CC) >/dev/null 2>&1 && command -v $(QEMU_AARCH64) >/dev/null 2>&1; then \
-	    mkdir -p $(BUILD) && \
-	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/attitude/test_attitude.c c/src/attitude/attitude.c -lm \
-	        -o $(BUILD)/test_attitude_neon && \
-	    $(AARCH64_CC) $(CSTRICT) -O2 -static -Ic/include c/tests/simd/test_elementary.c -lm -o $(BUILD)/test_elementary_neon && \
-	    $(QEMU_AARCH64) $(BUILD)/test_attitude_neon tests/reference/data | tail -1 && \
-	    $(QEMU_AARCH64) $(BUILD)/test_elementary_neon tests/reference/data; \
+	    $(call run_cross,neon,$(QEMU_AARCH64)); \
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
+
+# Windows where MinGW-w64 and Wine are installed (Debian packages gcc-mingw-w64-x86-64-win32
+# and wine64), in a Wine prefix of its own under $(BUILD) (made by the first test that runs:
+# about 15 s and 700 MB); skipped, saying so, otherwise.
+WINE_RUN = env WINEPREFIX=$(abspath $(BUILD))/wine WINEDEBUG=-all WINEDLLOVERRIDES='mscoree,mshtml=' $(WINE)
+test-windows:
+	@if command -v $(MINGW_CC) >/dev/null 2>&1 && [ -x "$$(command -v $(WINE))" ]; then \
+	    $(call run_cross,windows,$(WINE_RUN),.exe); \
+	else echo "test-windows: $(MINGW_CC) or $(WINE) not found; the Windows build is not run"; fi
 
 # built two at a time: under the sanitizers the core takes a minute or two to compile
 C_TESTS := $(addprefix $(BUILD)/,test_attitude test_attitude_avx2 test_attitude_scalar \

@@ -3,6 +3,9 @@
  * identities (test_attitude_impl.h, in double and float), and the committed
  * mpmath reference data (tests/reference/data, path given as argv[1]).
  * Built with -std=c99 -pedantic under ASan and UBSan by `make test-c`.
+ * argv[2], when given: the random inputs of each kind that every batch
+ * function is compared on (test_scalar_batch.h), a million by default; the
+ * emulated builds (qemu, Wine) take fewer.
  */
 #include "quatnav.h"
 
@@ -17,6 +20,8 @@
 
 #include "../check.h"
 #include "../reference_rows.h"
+
+static long random_inputs = 1000000;
 
 #define QN_REAL double
 #define QN_S(name) name
@@ -401,6 +406,14 @@ static void test_coning(void)
 int main(int argc, char **argv)
 {
     size_t k;
+    char *end;
+    if (argc > 2) {
+        random_inputs = strtol(argv[2], &end, 10);
+        if (*end != '\0' || random_inputs < 1) {
+            fprintf(stderr, "usage: test_attitude [REFERENCE_DIR [RANDOM_INPUTS >= 1]]\n");
+            return 2;
+        }
+    }
     test_all();
     test_allf();
     test_coning();

@@ -3,7 +3,8 @@
  * single-value function, bit for bit: over the inputs of the mpmath reference
  * data (tests/reference/data, when its folder is given) and a million seeded
  * random inputs of each kind (non-unit, rounded to float32, next to the gimbal
- * lock, tiny and huge, invalid). Written once and included by test_attitude.c
+ * lock, tiny and huge, invalid; random_inputs of test_attitude.c: fewer in the emulated
+ * builds, still a chunk of each Euler sequence). Written once and included by test_attitude.c
  * for double and for float (QN_REAL, QN_S as in c/src/attitude/common.h), so
  * that it runs in every build of that test: the vector backend of the CPU,
  * AVX2 alone, the portable loops, NEON.
@@ -15,7 +16,12 @@
 #define SB_DCM QN_S(qn_dcm)
 #define SB_EULER QN_S(qn_euler)
 #define SB_CHUNK 4096 /* elements a batch call: whole vectors and a tail */
-#define SB_RANDOM 1000000
+/* the elements a chunk is drawn for: SB_CHUNK, fewer when random_inputs is too few for 24
+ * chunks of it (a chunk for each Euler sequence in turn) */
+#define SB_DRAWN                                                                               \
+    ((size_t)(random_inputs >= 24L * SB_CHUNK ? SB_CHUNK                                       \
+              : random_inputs / 24 > 64       ? random_inputs / 24                             \
+                                              : 64))
 
 typedef struct {
     SB_QUAT q[SB_CHUNK], p[SB_CHUNK];
@@ -237,10 +243,10 @@ static void QN_S(sb_motion_random)(QN_S(sb_inputs) * in, size_t i)
     }
 }
 
-static void QN_S(sb_random)(QN_S(sb_inputs) * in)
+static void QN_S(sb_random)(QN_S(sb_inputs) * in, size_t m)
 {
     size_t i;
-    for (i = 0; i < SB_CHUNK; i++) {
+    for (i = 0; i < m; i++) {
         unsigned kind = QN_S(sb_pick)(4);
         in->q[i] = QN_S(sb_quat)();
         in->p[i] = QN_S(sb_quat)();
@@ -392,14 +398,14 @@ static SB_QUAT QN_S(sb_lock_quat)(const int ax[3])
 
 /* inputs of the Euler functions for sequence number s: the middle angle at and next to
  * the lock values (+-pi/2, or 0 and pi for proper Euler) now and then */
-static void QN_S(sb_random_seq)(QN_S(sb_inputs) * in, int s)
+static void QN_S(sb_random_seq)(QN_S(sb_inputs) * in, size_t m, int s)
 {
     int ax[3];
     size_t i;
     qn_euler_seq seq = QN_S(sb_seq)(s);
     ax[0] = seq.axis[seq.extrinsic ? 2 : 0], ax[1] = seq.axis[1];
     ax[2] = seq.axis[seq.extrinsic ? 0 : 2];
-    for (i = 0; i < SB_CHUNK; i++) {
+    for (i = 0; i < m; i++) {
         in->e[i] = QN_S(sb_lock_quat)(ax);
         in->t[i].first = QN_S(sb_angle)(), in->t[i].second = QN_S(sb_angle)();
         in->t[i].third = QN_S(sb_angle)();
@@ -411,11 +417,11 @@ static void QN_S(sb_random_seq)(QN_S(sb_inputs) * in, int s)
 
 /* DCMs of dcm_to_ypr's cases: at the exact lock (C00 = C01 = 0), next to it, C02 = +-0 (the
  * branch for roll), scaled by a power of two */
-static void QN_S(sb_random_dcm)(QN_S(sb_inputs) * in)
+static void QN_S(sb_random_dcm)(QN_S(sb_inputs) * in, size_t m)
 {
     size_t i;
     int r, c;
-    for (i = 0; i < SB_CHUNK; i++) {
+    for (i = 0; i < m; i++) {
         SB_YPR a;
         switch (QN_S(sb_pick)(8)) {
         case 0:
@@ -492,15 +498,16 @@ static void QN_S(sb_reference)(const char *dir, QN_S(sb_inputs) * in)
 static void QN_S(test_scalar_batch)(const char *dir)
 {
     static QN_S(sb_inputs) in;
+    const size_t m = SB_DRAWN;
     long done;
     int k, s, same = 1;
     if (dir != NULL)
         QN_S(sb_reference)(dir, &in);
-    for (done = 0, s = 0; done < SB_RANDOM; done += SB_CHUNK, s = (s + 1) % 24) {
-        size_t n = SB_CHUNK - (size_t)(done / SB_CHUNK % 7); /* tails of each length */
-        QN_S(sb_random)(&in);
-        QN_S(sb_random_dcm)(&in);
-        QN_S(sb_random_seq)(&in, s); /* a sequence a chunk, each about 40000 times */
+    for (done = 0, s = 0; done < random_inputs; done += (long)m, s = (s + 1) % 24) {
+        size_t n = m - (size_t)(done / (long)m % 7); /* tails of each length */
+        QN_S(sb_random)(&in, m);
+        QN_S(sb_random_dcm)(&in, m);
+        QN_S(sb_random_seq)(&in, m, s); /* a sequence a chunk, each about 40000 times */
         QN_S(sb_run)(&in, n);
         QN_S(sb_run_seq)(&in, n, n, s);
     }
@@ -508,9 +515,9 @@ static void QN_S(test_scalar_batch)(const char *dir)
         same &= QN_S(sb_mismatch)[k] == 0;
     for (k = 0; k < SB_MOTION; k++)
         same &= QN_S(sb_motion_mismatch)[k] == 0;
-    printf("scalar == batch (%s, %s): %s over the reference inputs and %d random ones\n",
+    printf("scalar == batch (%s, %s): %s over the reference inputs and %ld random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
-           same ? "the same bits" : "DIFFERENT", SB_RANDOM);
+           same ? "the same bits" : "DIFFERENT", random_inputs);
     for (k = 0; k < SB_FUNCTIONS; k++)
         CHECK(QN_S(sb_mismatch)[k] == 0, QN_S(sb_names)[k]);
     for (k = 0; k < SB_MOTION; k++)
@@ -648,10 +655,10 @@ static SB_VEC3 QN_S(sbv_vec3)(void)
     }
 }
 
-static void QN_S(sbv_random)(QN_S(sbv_inputs) * in)
+static void QN_S(sbv_random)(QN_S(sbv_inputs) * in, size_t m)
 {
     size_t i;
-    for (i = 0; i < SB_CHUNK; i++) {
+    for (i = 0; i < m; i++) {
         in->q[i] = QN_S(sbv_quat)();
         in->v[i] = QN_S(sbv_vec3)();
         switch (QN_S(sb_pick)(8)) {
@@ -691,6 +698,7 @@ static void QN_S(sbv_reference)(const char *dir, const char *quats, const char *
 static void QN_S(test_scalar_batch_vectors)(const char *dir)
 {
     static QN_S(sbv_inputs) in;
+    const size_t m = SB_DRAWN;
     long done;
     int k, same = 1;
     if (dir != NULL) {
@@ -698,16 +706,16 @@ static void QN_S(test_scalar_batch_vectors)(const char *dir)
         QN_S(sbv_reference)(dir, "quat_to_mrp", "mrp_to_quat", 3, &in);
         QN_S(sbv_reference)(dir, "quat_to_gibbs", "gibbs_to_quat", 3, &in);
     }
-    for (done = 0; done < SB_RANDOM; done += SB_CHUNK) {
-        QN_S(sbv_random)(&in);
-        QN_S(sbv_run)(&in, SB_CHUNK - (size_t)(done / SB_CHUNK % 7)); /* tails of each length */
+    for (done = 0; done < random_inputs; done += (long)m) {
+        QN_S(sbv_random)(&in, m);
+        QN_S(sbv_run)(&in, m - (size_t)(done / (long)m % 7)); /* tails of each length */
     }
     for (k = 0; k < SBV_FUNCTIONS; k++)
         same &= QN_S(sbv_mismatch)[k] == 0;
     printf("scalar == batch, vectors and propagate (%s, %s): %s over the reference inputs and "
-           "%d random ones\n",
+           "%ld random ones\n",
            qn_batch_isa(), sizeof(QN_REAL) == 8 ? "double" : "float",
-           same ? "the same bits" : "DIFFERENT", SB_RANDOM);
+           same ? "the same bits" : "DIFFERENT", random_inputs);
     for (k = 0; k < SBV_FUNCTIONS; k++)
         CHECK(QN_S(sbv_mismatch)[k] == 0, QN_S(sbv_names)[k]);
 }
@@ -723,7 +731,7 @@ static void QN_S(test_scalar_batch_vectors)(const char *dir)
 #undef SB_READ
 #undef SB_CHUNK
 #undef SB_FUNCTIONS
-#undef SB_RANDOM
+#undef SB_DRAWN
 #undef SB_COMPARE
 #undef SB_COMPARE_IN
 #undef SB_MOTION

@@ -399,14 +399,14 @@ static void test_corruption(void)
     static unsigned long long starts[3000];
     static int intact[3000];
     static qn_vn_stream st;
-    unsigned long seed = 42;
+    unsigned long long seed = 42; /* 64 bits on Windows too, where a long has 32 */
     size_t n = 0, pos = 0;
     int k, count = 0, found = 0, expected = 0, accepted = 0;
     qn_vn_event ev;
     for (k = 0; k < 3000; k++) {
         char body[160], line[200];
         int len, damage;
-        seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
         sprintf(body, "VNYMR,%+08.3f,%+08.3f,%+08.3f,%+08.4f,%+08.4f,%+08.4f,%+07.3f,%+07.3f,"
                       "%+07.3f,%+010.6f,%+010.6f,%+010.6f",
                 (double)(seed % 36000) / 100 - 180, -1.5, 2.25, 0.1, -0.2, 0.3, -0.5, 0.25,
@@ -422,7 +422,7 @@ static void test_corruption(void)
         intact[k] = damage > 2;
         if (damage <= 2) {
             /* a byte of the checksummed text, between '$' and '*' */
-            size_t at = 1 + (size_t)((seed >> 20) % (unsigned long)strlen(body));
+            size_t at = 1 + (size_t)((seed >> 20) % (unsigned long long)strlen(body));
             if (damage == 0) {
                 line[at] ^= (char)(1 + (seed >> 40) % 255);
             } else if (damage == 1) {
