@@ -15,7 +15,6 @@
 
 #include "../check.h"
 
-#define PARALLEL_MIN 65536 /* threads.c's QN_PARALLEL_MIN: elements a thread at least */
 #define PIECES_MAX 8
 
 static void test_count(void)
@@ -31,7 +30,7 @@ static void test_count(void)
 
 /* ---- qn_parallel_for: each element once, in the even split ---- */
 
-static unsigned char hits[PIECES_MAX * PARALLEL_MIN + 5];
+static unsigned char hits[PIECES_MAX * QN_PARALLEL_MIN + 5];
 
 typedef struct {
     size_t begin[PIECES_MAX + 1], end[PIECES_MAX + 1]; /* each piece's, by its start */
@@ -60,16 +59,16 @@ static void test_parallel_for(void)
         int threads;
         size_t n;
     } cases[] = {
-        {4, 4 * PARALLEL_MIN + 5}, {8, 3 * PARALLEL_MIN}, {3, 3 * PARALLEL_MIN - 1},
-        {1, 2 * PARALLEL_MIN},     {5, 17},               {2, 0},
+        {4, 4 * QN_PARALLEL_MIN + 5}, {8, 3 * QN_PARALLEL_MIN}, {3, 3 * QN_PARALLEL_MIN - 1},
+        {1, 2 * QN_PARALLEL_MIN},     {5, 17},               {2, 0},
     };
     size_t c, i, k;
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const size_t n = cases[c].n;
         size_t threads = (size_t)cases[c].threads, once = 0;
         pieces_seen s;
-        if (threads > n / PARALLEL_MIN)
-            threads = n / PARALLEL_MIN;
+        if (threads > n / QN_PARALLEL_MIN)
+            threads = n / QN_PARALLEL_MIN;
         memset(hits, 0, sizeof hits);
         memset(&s, 0, sizeof s);
         s.piece = threads >= 2 ? n / threads : 0;
@@ -82,9 +81,11 @@ static void test_parallel_for(void)
             CHECK(s.calls == 1, "qn_parallel_for: one piece below two threads' worth");
             continue;
         }
-        for (k = 0; k < threads; k++)
-            CHECK(s.begin[k] == k * s.piece && s.end[k] == (k + 1 == threads ? n : (k + 1) * s.piece),
+        for (k = 0; k < threads; k++) {
+            const size_t end = k + 1 == threads ? n : (k + 1) * s.piece;
+            CHECK(s.begin[k] == k * s.piece && s.end[k] == end,
                   "qn_parallel_for: contiguous pieces of n / threads, the rest in the last");
+        }
     }
 }
 

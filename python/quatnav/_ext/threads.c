@@ -29,8 +29,6 @@ typedef pthread_t thread_handle;
 typedef pthread_mutex_t thread_lock;
 #endif
 
-#define QN_PARALLEL_MIN 65536 /* elements: ~0.1-1 ms of work, against ~30 us to start a thread */
-
 /* written by set_num_threads under the GIL, read by loops that run without it */
 static volatile sig_atomic_t num_threads = 1;
 

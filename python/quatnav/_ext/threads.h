@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #define QN_THREADS_MAX 64
+#define QN_PARALLEL_MIN 65536 /* elements: ~0.1-1 ms of work, against ~30 us to start a thread */
 
 /* the number of threads set by qn_threads_set (quatnav.set_num_threads); 1 at first */
 int qn_threads_default(void);
