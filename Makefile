@@ -119,14 +119,16 @@ $(BUILD)/test_ext_layers_tsan: $(EXT_LAYERS_TEST)
 
 # Cross builds of the C tests (strict C99, -O2), each into a folder of its own and run by an
 # emulator: NEON (AArch64, static) under qemu-user in $(BUILD)/neon/, Windows (MinGW-w64) under
-# Wine in $(BUILD)/windows/. The batch functions are compared on CROSS_RANDOM random inputs
-# of each kind (still a chunk of every Euler sequence; a million natively): emulation is slow.
+# Wine in $(BUILD)/windows/. Emulation is slow: the batch functions are compared on
+# CROSS_RANDOM random inputs of each kind (still a chunk of every Euler sequence; a million
+# natively), and sin, cos and atan2 on CROSS_SWEEP of each round of their sweeps (65536).
 AARCH64_CC ?= aarch64-linux-gnu-gcc
 QEMU_AARCH64 ?= qemu-aarch64-static
 MINGW_CC ?= x86_64-w64-mingw32-gcc
 # Debian's wine64 package alone (no wine wrapper) has its loader here
 WINE ?= $(firstword $(shell command -v wine wine64 2>/dev/null) /usr/lib/wine/wine64)
 CROSS_RANDOM ?= 20000
+CROSS_SWEEP ?= 8192
 CROSS_TESTS_neon := test_attitude test_elementary test_vn test_ext_layers
 # not test_elementary: it finds MinGW-w64's C library (libmingwex) wrong, and the core gives
 # the C library's sin and cos for |x| > QN_V_TRIG_MAX (sin(1e22) = 0.46, not -0.85)
@@ -165,7 +167,7 @@ run() { t=$$1; shift; "$$@" > $(BUILD)/$(1)/$$t.log 2>&1; rc=$$?; \
     echo "$(1)/$$t: $$(tail -1 $(BUILD)/$(1)/$$t.log)"; return $$rc; } && \
 run test_attitude $(2) $(BUILD)/$(1)/test_attitude$(3) tests/reference/data $(CROSS_RANDOM) && \
 $(if $(filter test_elementary,$(CROSS_TESTS_$(1))),\
-    run test_elementary $(2) $(BUILD)/$(1)/test_elementary$(3) tests/reference/data, \
+    run test_elementary $(2) $(BUILD)/$(1)/test_elementary$(3) tests/reference/data $(CROSS_SWEEP), \
     echo "$(1)/test_elementary: not run (the C library's sin and cos, see CROSS_TESTS_$(1))") && \
 if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then \
     run test_vn $(2) $(BUILD)/$(1)/test_vn$(3) "$(QUATNAV_VECTORNAV_DATA)"; \

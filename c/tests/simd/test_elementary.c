@@ -6,7 +6,9 @@
  * against the C library's long double functions over random inputs of their
  * whole ranges; C99's special values. The core is included whole (not
  * linked), to reach its static functions. Built with -std=c99 -pedantic under
- * ASan and UBSan by `make test-c`.
+ * ASan and UBSan by `make test-c`. argv[2], when given: the random inputs of
+ * each of the sweeps' four rounds, at most 65536 (the default); the emulated
+ * builds (qemu) take fewer.
  */
 #include "../../src/attitude/attitude.c"
 
@@ -284,6 +286,7 @@ static double ulps_ld(double got, long double ref, int is_float)
 }
 
 enum { SWEEP = 65536 };
+static int sweep = SWEEP;
 
 static void test_sweeps(void)
 {
@@ -293,28 +296,28 @@ static void test_sweeps(void)
     int round, i;
     for (round = 0; round < 4; round++) {
         /* atan2: the whole range, then ratios within 2^+-8 (every reduction interval) */
-        for (i = 0; i < SWEEP; i++) {
+        for (i = 0; i < sweep; i++) {
             y[i] = round < 2 ? wide(-1074, 1023) : wide(-8, 8);
             x[i] = round < 2 ? wide(-1074, 1023) : wide(-8, 8);
             yf[i] = (float)(round < 2 ? wide(-149, 127) : wide(-8, 8));
             xf[i] = (float)(round < 2 ? wide(-149, 127) : wide(-8, 8));
         }
-        eval_atan2(y, x, r, SWEEP);
-        eval_atan2f(yf, xf, rf, SWEEP);
-        for (i = 0; i < SWEEP; i++) {
+        eval_atan2(y, x, r, sweep);
+        eval_atan2f(yf, xf, rf, sweep);
+        for (i = 0; i < sweep; i++) {
             note(&wa, ulps_ld(r[i], atan2l(y[i], x[i]), 0), y[i], x[i]);
             note(&waf, ulps_ld(rf[i], atan2l(yf[i], xf[i]), 1), yf[i], xf[i]);
         }
         /* sin, cos: within a few turns, up to the vector reduction's limit, everywhere */
-        for (i = 0; i < SWEEP; i++) {
+        for (i = 0; i < sweep; i++) {
             x[i] = round == 0 ? wide(-3, 2) : round == 1 ? wide(-30, 20) : wide(-1074, 1023);
             xf[i] = (float)(round == 0   ? wide(-3, 2)
                             : round == 1 ? wide(-30, 16)
                                          : wide(-149, 127));
         }
-        eval_sincos(x, s, c, SWEEP);
-        eval_sincosf(xf, sf, cf, SWEEP);
-        for (i = 0; i < SWEEP; i++) {
+        eval_sincos(x, s, c, sweep);
+        eval_sincosf(xf, sf, cf, sweep);
+        for (i = 0; i < sweep; i++) {
             note(&ws, ulps_ld(s[i], sinl(x[i]), 0), x[i], 0);
             note(&ws, ulps_ld(c[i], cosl(x[i]), 0), x[i], 1);
             note(&wsf, ulps_ld(sf[i], sinl(xf[i]), 1), xf[i], 0);
@@ -323,10 +326,10 @@ static void test_sweeps(void)
     }
     printf("atan2 vs long double, %d pairs: %.3f ulp (double, at %.17g, %.17g), "
            "%.3f ulp (float, at %.9g, %.9g)\n",
-           4 * SWEEP, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
+           4 * sweep, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
     printf("sin, cos vs long double, %d inputs: %.3f ulp (double, %s at %.17g), "
            "%.3f ulp (float, %s at %.9g)\n",
-           4 * SWEEP, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
+           4 * sweep, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
            wsf.at[1] ? "cos" : "sin", wsf.at[0]);
     CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "atan2 within its ulp, sweep");
     CHECK(ws.worst <= SINCOS_ULP && wsf.worst <= SINCOSF_ULP,
@@ -383,7 +386,7 @@ static void test_special_values(void)
 static void test_one_lane_builds(void)
 {
     int i, same_bits = 1;
-    for (i = 0; i < 4 * SWEEP && qn_have_fma(); i++) {
+    for (i = 0; i < 4 * sweep && qn_have_fma(); i++) {
         double y = wide(-1074, 1023), x = i % 2 ? wide(-1074, 1023) : wide(-8, 8), s[2], c[2];
         float yf = (float)wide(-149, 127), xf = (float)wide(-8, 8), sf[2], cf[2];
         double r[2] = {atan2_1(y, x), atan2_1fma(y, x)};
@@ -405,6 +408,15 @@ int main(int argc, char **argv)
 {
     static const isa isas[] = ISA_LIST;
     size_t k;
+    char *end;
+    if (argc > 2) {
+        long n = strtol(argv[2], &end, 10);
+        if (*end != '\0' || n < 1 || n > SWEEP) {
+            fprintf(stderr, "usage: test_elementary [REFERENCE_DIR [SWEEP_INPUTS 1..65536]]\n");
+            return 2;
+        }
+        sweep = (int)n;
+    }
     for (k = 0; k < sizeof isas / sizeof isas[0]; k++) {
         v = &isas[k];
         if (!v->runs()) {
