@@ -194,6 +194,9 @@ def _collector_calls(callback: Callable[[], None]) -> Iterator[None]:
         if phase == "start":
             callback()
 
+    # a full collection empties the free lists (of tuples, floats, ...), whose reuse does not
+    # count as an allocation for the collector: else what ran before decides whether it runs
+    gc.collect()
     gc.callbacks.append(on_collect)
     gc.set_threshold(1)
     try:
