@@ -497,6 +497,20 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 
+def _log_against_time(p: argparse.ArgumentParser, output: str, verb: str) -> None:
+    """The arguments of ``plot`` and ``view``: one log's records against time."""
+    p.add_argument("log")
+    p.add_argument("-o", "--output", required=True, help=output)
+    p.add_argument(
+        "--rate",
+        type=float,
+        default=50.0,
+        help="sample rate in Hz of logs without time stamps (default 50)",
+    )
+    p.add_argument("--message", help=f"the message kind to {verb} (default: most records)")
+    p.add_argument("--allow-no-checksum", action="store_true")
+
+
 def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="quatnav", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -556,33 +570,15 @@ def parser() -> argparse.ArgumentParser:
     conv.add_argument("--idle", type=float, help="with --port: stop after this many silent seconds")
     conv.set_defaults(run=cmd_convert, check=check_convert)
     plot = sub.add_parser("plot", help="yaw, pitch, roll and angular rates against time, as PNG")
-    plot.add_argument("log")
-    plot.add_argument("-o", "--output", required=True, help="OUT.png (or .pdf, .svg)")
-    plot.add_argument(
-        "--rate",
-        type=float,
-        default=50.0,
-        help="sample rate in Hz of logs without time stamps (default 50)",
-    )
-    plot.add_argument("--message", help="the message kind to plot (default: most records)")
-    plot.add_argument("--allow-no-checksum", action="store_true")
+    _log_against_time(plot, "OUT.png (or .pdf, .svg)", "plot")
     plot.set_defaults(run=cmd_plot, check=check_plot)
     viewer = sub.add_parser(
         "view", help="replay the attitude in 3D beside its plots: one offline HTML page"
     )
-    viewer.add_argument("log")
-    viewer.add_argument("-o", "--output", required=True, help="OUT.html")
-    viewer.add_argument(
-        "--rate",
-        type=float,
-        default=50.0,
-        help="sample rate in Hz of logs without time stamps (default 50)",
-    )
-    viewer.add_argument("--message", help="the message kind to show (default: most records)")
+    _log_against_time(viewer, "OUT.html", "show")
     viewer.add_argument(
         "--radians", action="store_true", help="angles in rad, rates in rad/s (default degrees)"
     )
-    viewer.add_argument("--allow-no-checksum", action="store_true")
     viewer.set_defaults(run=cmd_view, check=check_view)
     sim = sub.add_parser("simulate", help="write a realistic recording of a sensor in motion")
     sim.add_argument("-o", "--output", required=True)
