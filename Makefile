@@ -74,7 +74,14 @@ demo: venv
 	@head -4 $(DEMO_OUT)/attitude.csv
 	$(PY) examples/an002_demo.py
 
-test: test-c fuzz test-py docs
+# The four parts two at a time (their jobs share make's two slots; each part's output is
+# printed whole when it ends): the C tests' runs, the fuzzing and the downloads of the test
+# environment leave a core idle if run one after another.
+test:
+	@$(MAKE) --no-print-directory -j2 --output-sync=target test-c fuzz test-py docs
+
+# two jobs at a time, or the slots of the make that called this one
+J2 = $(if $(findstring jobserver,$(MAKEFLAGS)),,-j2)
 
 # The C core alone, strict C99, under AddressSanitizer and UndefinedBehaviorSanitizer: the
 # core compiled once for each build of the tests (with every vector backend of the build; with
@@ -191,7 +198,7 @@ $(eval $(call cross_rules,windows,$(MINGW_CC),,.exe))
 # $(call run_cross,FOLDER,RUNNER,SUFFIX): the cross-built tests of FOLDER run by RUNNER, each
 # test's last line shown (its whole end when it fails), its exit status kept
 define run_cross
-$(MAKE) --no-print-directory -s -j2 $(patsubst %,$(BUILD)/$(1)/%$(3),$(CROSS_TESTS_$(1))) && \
+$(MAKE) --no-print-directory -s $(J2) $(patsubst %,$(BUILD)/$(1)/%$(3),$(CROSS_TESTS_$(1))) && \
 run() { t=$$1; shift; "$$@" > $(BUILD)/$(1)/$$t.log 2>&1; rc=$$?; \
     if [ $$rc -ne 0 ]; then tail -30 $(BUILD)/$(1)/$$t.log; fi; \
     echo "$(1)/$$t: $$(tail -1 $(BUILD)/$(1)/$$t.log)"; return $$rc; } && \
@@ -231,7 +238,7 @@ C_TESTS := $(addprefix $(BUILD)/,test_attitude test_attitude_scalar \
     test_ext_layers_tsan \
     $(if $(HAS_AVX512),test_attitude_avx2))
 test-c:
-	@$(MAKE) --no-print-directory -j2 $(C_TESTS)
+	@$(MAKE) --no-print-directory $(J2) $(C_TESTS)
 	@$(MAKE) --no-print-directory test-neon
 	@$(MAKE) --no-print-directory test-windows
 	$(BUILD)/test_attitude tests/reference/data
@@ -272,7 +279,7 @@ $(BUILD)/fuzz_%: c/fuzz/fuzz_%.c c/fuzz/fuzz_vn_checks.h $(VN_DEPS)
 # two targets at a time, one a core
 FUZZ_RUNS := $(addprefix fuzz-run-,$(FUZZ_TARGETS))
 fuzz:
-	@if command -v $(CLANG) >/dev/null 2>&1; then $(MAKE) --no-print-directory -j2 $(FUZZ_RUNS); \
+	@if command -v $(CLANG) >/dev/null 2>&1; then $(MAKE) --no-print-directory $(J2) $(FUZZ_RUNS); \
 	else echo "fuzz: $(CLANG) not found (Debian package clang); the fuzzing step is skipped"; fi
 
 fuzz-run-%: $(BUILD)/%
@@ -316,14 +323,15 @@ fuzz-merge: $(addprefix $(BUILD)/,$(FUZZ_TARGETS))
 	    echo "$$t: $$(ls c/fuzz/corpus/$$t | wc -l) inputs"; \
 	done
 
-# The Python tests run against the wheel of make dist, installed with its test extra into a
-# virtual environment of its own that has no build tools, not against the source tree.
+# The Python tests and the docs run against the wheel of make dist, installed with its test
+# and docs extras into a virtual environment of its own that has no build tools, not
+# against the source tree.
 TEST_VENV := build/test-venv
 TPY := $(TEST_VENV)/bin/python
 $(TEST_VENV)/.installed: $(DIST)/.built pyproject.toml
 	@[ -x $(TPY) ] || { $(PYTHON) -m venv $(TEST_VENV) && $(TPY) -m pip install -q --upgrade pip; }
 	$(TPY) -m pip install -q --force-reinstall --no-deps $(DIST)/*.whl
-	$(TPY) -m pip install -q "$$(ls $(DIST)/*.whl)[test]"
+	$(TPY) -m pip install -q "$$(ls $(DIST)/*.whl)[test,docs]"
 	touch $@
 
 test-py: $(TEST_VENV)/.installed lint
@@ -337,13 +345,9 @@ lint: $(TEST_VENV)/.installed
 
 # The documentation site: Sphinx from docs/ (the markdown pages, the numpydoc docstrings of
 # the installed wheel, the command line from its parser, examples run during the build) into
-# build/docs/html; any warning fails it. The [docs] extra is installed into the test venv.
+# build/docs/html; any warning fails it.
 DOCS_OUT := build/docs
-$(TEST_VENV)/.docs-installed: $(TEST_VENV)/.installed pyproject.toml
-	$(TPY) -m pip install -q "$$(ls $(DIST)/*.whl)[docs]"
-	touch $@
-
-docs: $(TEST_VENV)/.docs-installed
+docs: $(TEST_VENV)/.installed
 	$(TEST_VENV)/bin/sphinx-build -W --keep-going -q -b html -d $(DOCS_OUT)/doctrees docs $(DOCS_OUT)/html
 	@echo "docs: $(DOCS_OUT)/html/index.html"
 

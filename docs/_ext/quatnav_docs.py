@@ -57,7 +57,7 @@ PAGE_OF = {path: f"{page}.md" for page, path in ROOT_PAGES.items()}
 
 
 def _page_link(match: re.Match[str]) -> str:
-    """A markdown link target of the repository's root as the target on the site."""
+    """A markdown link or image target of the repository's root as the target on the site."""
     path, anchor = match.group(1), match.group(2) or ""
     page = PAGE_OF.get(path) or path.removeprefix("docs/")
     return f"]({page}{anchor})"
@@ -69,7 +69,7 @@ def root_page(app: Sphinx, docname: str, source: list[str]) -> None:
     if path:
         app.env.note_dependency(str(ROOT / path))
         text = (ROOT / path).read_text(encoding="utf-8")
-        text = re.sub(r"\]\(((?:docs/)?[\w.-]+\.md)(#[\w.-]*)?\)", _page_link, text)
+        text = re.sub(r"\]\(((?:docs/)?[\w.-]+\.(?:md|png))(#[\w.-]*)?\)", _page_link, text)
         source[0] = text + "\n\n" + source[0]
 
 
