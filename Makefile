@@ -48,12 +48,13 @@ $(VENV)/.installed: $(VENV)/.tools meson.build
 
 # make dist: the sdist (of the last commit: meson-python takes it from git) and the wheel
 # (of the working tree, so that make test tests what is there), by python -m build; the
-# wheel repaired by auditwheel to the manylinux tag its symbols allow.
+# wheel repaired by auditwheel to the manylinux tag its symbols allow. (Without make's
+# flags: ninja would try make's job slots, whose pipe a plain recipe does not get.)
 DIST := build/dist
 WHEEL_SOURCES := $(shell git ls-files c python meson.build pyproject.toml README.md 2>/dev/null)
 $(DIST)/.built: $(VENV)/.tools $(WHEEL_SOURCES)
 	rm -rf $(DIST)
-	$(PY) -m build --no-isolation --sdist --wheel --outdir $(DIST)/built .
+	env -u MAKEFLAGS $(PY) -m build --no-isolation --sdist --wheel --outdir $(DIST)/built .
 	$(PY) -m auditwheel repair --wheel-dir $(DIST) $(DIST)/built/*.whl
 	mv $(DIST)/built/*.tar.gz $(DIST)/ && rm -rf $(DIST)/built
 	touch $@
