@@ -214,10 +214,12 @@ else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-
 run test_ext_layers $(2) $(BUILD)/$(1)/test_ext_layers$(3)
 endef
 
+# (The "+" of these two recipes gives the make inside run_cross the job slots: make sees
+# no $(MAKE) in a recipe that has it only through $(call).)
 # NEON where the cross compiler and qemu are installed (Debian packages gcc-aarch64-linux-gnu
 # and qemu-user-static); skipped, saying so, otherwise.
 test-neon:
-	@if command -v $(AARCH64_CC) >/dev/null 2>&1 && command -v $(QEMU_AARCH64) >/dev/null 2>&1; then \
+	@+if command -v $(AARCH64_CC) >/dev/null 2>&1 && command -v $(QEMU_AARCH64) >/dev/null 2>&1; then \
 	    $(call run_cross,neon,$(QEMU_AARCH64)); \
 	else echo "test-neon: $(AARCH64_CC) or $(QEMU_AARCH64) not found; the NEON kernels are not run"; fi
 
@@ -226,7 +228,7 @@ test-neon:
 # about 15 s and 700 MB); skipped, saying so, otherwise.
 WINE_RUN = env WINEPREFIX=$(abspath $(BUILD))/wine WINEDEBUG=-all WINEDLLOVERRIDES='mscoree,mshtml=' $(WINE)
 test-windows:
-	@if command -v $(MINGW_CC) >/dev/null 2>&1 && [ -x "$$(command -v $(WINE))" ]; then \
+	@+if command -v $(MINGW_CC) >/dev/null 2>&1 && [ -x "$$(command -v $(WINE))" ]; then \
 	    $(call run_cross,windows,$(WINE_RUN),.exe); \
 	else echo "test-windows: $(MINGW_CC) or $(WINE) not found; the Windows build is not run"; fi
 
