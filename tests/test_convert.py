@@ -7,6 +7,8 @@ on the wire, 3 or 6 decimals in ASCII), so the columns tell their sources apart.
 
 from __future__ import annotations
 
+import os
+import stat
 from collections.abc import Callable
 from pathlib import Path
 
@@ -405,6 +407,23 @@ def test_convert_in_batches_is_the_whole_conversion(
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
         ["mixed.log", f"whole{suffix}", f"batches{suffix}"]
     )
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz", ".parquet"])
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_the_output_has_the_mode_of_a_new_file(tmp_path: Path, suffix: str, umask: int) -> None:
+    """Not the private 0600 of the temporary file it was written as."""
+    log = tmp_path / "mixed.log"
+    log.write_bytes(mixed_log())
+    before = os.umask(umask)
+    try:
+        out = tmp_path / f"out{suffix}"
+        convert(log, out, ["ypr"], True)
+        plain = tmp_path / "plain"
+        plain.write_bytes(b"")
+    finally:
+        os.umask(before)
+    assert stat.S_IMODE(out.stat().st_mode) == stat.S_IMODE(plain.stat().st_mode) == 0o666 & ~umask
 
 
 def read_back_any(path: Path) -> pd.DataFrame:

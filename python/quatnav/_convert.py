@@ -15,8 +15,8 @@ has one, else from its DCM, else from its yaw, pitch and roll.
 from __future__ import annotations
 
 import os
+import secrets
 import stat
-import tempfile
 from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import ExitStack
@@ -343,14 +343,14 @@ class Sink:
         self.pending: list[Any] = []  # Parquet tables not yet in a row group
 
     def __enter__(self) -> Sink:
+        # a new name made as open() makes a file (0666 less the umask), not as mkstemp's
+        # private 0600: the output keeps the temporary file's mode
+        name = self.out.parent / f".{self.out.name}.{secrets.token_hex(8)}.part{self.suffix}"
         try:
-            fd, name = tempfile.mkstemp(
-                dir=self.out.parent, prefix=f".{self.out.name}.", suffix=f".part{self.suffix}"
-            )
+            os.close(os.open(name, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
         except OSError as e:
             raise self._cannot(e) from e
-        os.close(fd)
-        self.temp = Path(name)
+        self.temp = name
         return self
 
     def __exit__(self, *exc: object) -> None:
