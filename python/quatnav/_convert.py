@@ -38,6 +38,7 @@ __all__ = [
     "LogSummary",
     "Sink",
     "UsageError",
+    "at_rate",
     "attitude_of",
     "check_input",
     "check_output",
@@ -257,6 +258,11 @@ def times(time: vn.RecordTime, n: int, rate: float) -> tuple[np.ndarray, str]:
     elapsed = time.elapsed
     if elapsed is not None and bool(np.isfinite(elapsed).all()):
         return elapsed, f"time [s] from {time.source}"
+    return at_rate(n, rate)
+
+
+def at_rate(n: int, rate: float) -> tuple[np.ndarray, str]:
+    """The seconds of ``n`` samples at ``rate`` Hz from 0, and their axis label."""
     return np.arange(n) / rate, f"time [s] at {rate:g} Hz"
 
 

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _attitude, _operations, vn
-from ._convert import QUAT, RATE, YPR, UsageError, choose, read_log, table, times
+from ._convert import QUAT, RATE, YPR, UsageError, at_rate, choose, read_log, table, times
 
 __all__ = ["View", "view"]
 
@@ -183,7 +183,7 @@ def _from_arrays(
     if t is None:
         if not (np.isfinite(rate) and rate > 0):
             raise UsageError(f"the sample rate must be a positive number, not {rate!r}")
-        seconds, label = np.arange(len(q)) / rate, f"time [s] at {rate:g} Hz"
+        seconds, label = at_rate(len(q), rate)
     else:
         seconds, label = np.asarray(t, dtype=np.float64), "time [s]"
         if seconds.shape != (len(q),):
