@@ -40,6 +40,8 @@ typedef struct { double yaw, pitch, roll; } qn_ypr;    /* radians, 3-2-1 */
 typedef struct { float yaw, pitch, roll; } qn_yprf;
 typedef struct { double m[3][3]; } qn_dcm;             /* m[i][j] = C_ij, v_body = C v_ref */
 typedef struct { float m[3][3]; } qn_dcmf;
+typedef struct { double m[3][3]; } qn_mat3;            /* any 3x3 matrix (Jacobian, covariance) */
+typedef struct { float m[3][3]; } qn_mat3f;
 typedef struct { qn_vec3 axis; double angle; } qn_axis_angle;
 typedef struct { qn_vec3f axis; float angle; } qn_axis_anglef;
 

@@ -23,6 +23,7 @@ typedef char qn_value_types_are_packed
              QN_PACKED(qn_vec3, double, 3) && QN_PACKED(qn_vec3f, float, 3) &&
              QN_PACKED(qn_ypr, double, 3) && QN_PACKED(qn_yprf, float, 3) &&
              QN_PACKED(qn_dcm, double, 9) && QN_PACKED(qn_dcmf, float, 9) &&
+             QN_PACKED(qn_mat3, double, 9) && QN_PACKED(qn_mat3f, float, 9) &&
              QN_PACKED(qn_euler, double, 3) && QN_PACKED(qn_eulerf, float, 3)
          ? 1
          : -1];

@@ -77,6 +77,14 @@ typedef int qn_boolf;
                 DCM_AT(T, p, st, i_, j_) = (v).m[i_][j_];                                      \
     } while (0)
 
+/* a 3x3 matrix that is no rotation (a Jacobian, a covariance): the layout of a DCM */
+#define NCORE_mat3 2
+#define LOAD_mat3(S, T, p, st)                                                                 \
+    ((qn_mat3##S){{{DCM_AT(T, p, st, 0, 0), DCM_AT(T, p, st, 0, 1), DCM_AT(T, p, st, 0, 2)},    \
+                   {DCM_AT(T, p, st, 1, 0), DCM_AT(T, p, st, 1, 1), DCM_AT(T, p, st, 1, 2)},    \
+                   {DCM_AT(T, p, st, 2, 0), DCM_AT(T, p, st, 2, 1), DCM_AT(T, p, st, 2, 2)}}})
+#define STORE_mat3 STORE_dcm
+
 /* The core reports invalid input as NaN; the floating-point flags it raises on
  * the way (e.g. for a NaN input) would only make numpy warn about it again. So
  * each loop clears the flags numpy warns of that it raised itself, keeping those
@@ -140,6 +148,7 @@ typedef int qn_boolf;
 #define NREAL_vec3 3
 #define NREAL_ypr 3
 #define NREAL_dcm 9
+#define NREAL_mat3 9
 #define NREAL_euler 3
 #define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
@@ -147,6 +156,7 @@ typedef int qn_boolf;
 #define PACKED_ypr PACKED_quat
 #define PACKED_euler PACKED_quat
 #define PACKED_dcm(T, st) ((st)[0] == (npy_intp)(3 * sizeof(T)) && (st)[1] == (npy_intp)sizeof(T))
+#define PACKED_mat3 PACKED_dcm
 #define PACKED_real(T, st) 1 /* no core dimensions: the outer step alone decides */
 #define IS_PACKED(X, T, step, st) ((step) == (npy_intp)(NREAL_##X * sizeof(T)) && PACKED_##X(T, st))
 #define BATCH_BUF 256
