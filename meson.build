@@ -37,6 +37,7 @@ core_args = meson.get_compiler('c').get_supported_arguments('-ffp-contract=off')
 py.extension_module(
   '_ext',
   'python/quatnav/_ext/module.c',
+  'python/quatnav/_ext/direct.c',
   'python/quatnav/_ext/gufuncs.c',
   'python/quatnav/_ext/threads.c',
   'python/quatnav/_ext/vn_parallel.c',

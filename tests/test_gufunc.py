@@ -22,7 +22,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import quatnav as qn
-from quatnav import _ext
+from quatnav import _api, _ext
 
 CORE = {
     "quat": (4,),
@@ -796,3 +796,74 @@ def test_batch_is_the_single_value_function(
     with np.errstate(over="ignore", invalid="ignore"):  # reference rows beyond float32: inf
         x = x.astype(dtype)
         assert batch(x).tobytes() == single(x).tobytes()
+
+
+def direct_gufuncs() -> dict[str, Any]:
+    """Every gufunc of `_ext` with a direct call for one element, by name."""
+    found = {}
+    for name in dir(_ext):
+        value = getattr(_ext, name)
+        for key, g in value.items() if isinstance(value, dict) else [("", value)]:
+            if type(g).__name__ == "gufunc":
+                found[f"{name}[{key}]" if key else name] = g
+    return found
+
+
+DIRECT = direct_gufuncs()
+
+
+def one_element_inputs(g: Any, dtype: type, rng: np.random.Generator) -> list[list[np.ndarray]]:
+    """Sets of one-element inputs for g: contiguous; strided views and transposes; NaN."""
+    ins, _ = _api.parse(g.signature)
+    plain = [rng.uniform(-2, 2, core).astype(dtype) for core in ins]
+    strided = [np.repeat(a[..., None], 2, axis=-1)[..., 1] if a.ndim else a for a in plain]
+    transposed = [a.T for a in plain]
+    nan = [np.full(a.shape, np.nan, dtype) for a in plain]
+    return [plain, strided, transposed, nan]
+
+
+def test_every_gufunc_without_a_named_dimension_has_a_direct_call() -> None:
+    for name in ["quat_to_ypr", "quat_to_ypr_degrees", "multiply", "quat_to_axis_angle"]:
+        assert name in DIRECT
+    assert "quat_to_euler[XYZ]" in DIRECT and "euler_to_quat_degrees[zxz]" in DIRECT
+    for name in ["mean", "align", "resample", "integrate_rk4"]:
+        assert name not in DIRECT and isinstance(getattr(_ext, name), np.ufunc)
+    for g in DIRECT.values():  # it stands for its ufunc
+        assert isinstance(g.ufunc, np.ufunc) and g.signature == g.ufunc.signature
+        assert (g.nin, g.nout, g.__name__, repr(g)) == (
+            g.ufunc.nin,
+            g.ufunc.nout,
+            g.ufunc.__name__,
+            repr(g.ufunc),
+        )
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("name", sorted(DIRECT))
+def test_direct_call_is_the_ufuncs_call(name: str, dtype: type, rng: np.random.Generator) -> None:
+    """One element, by the direct call and by numpy's: the same bits, dtype and type
+    (a 0-d result is a numpy scalar in both), with and without out=None."""
+    g = DIRECT[name]
+    for args in one_element_inputs(g, dtype, rng):
+        expected = as_tuple(g.ufunc(*args))
+        for got in (as_tuple(g(*args)), as_tuple(g(*args, out=None))):
+            assert [type(r) for r in got] == [type(r) for r in expected]
+            for r, e in zip(got, expected, strict=True):
+                assert r.dtype == e.dtype and r.shape == e.shape
+                assert np.asarray(r).tobytes() == np.asarray(e).tobytes()
+
+
+def test_calls_the_direct_path_leaves_to_the_ufunc() -> None:
+    """Lists, leading axes, mixed dtypes, given outputs and bad shapes: numpy's own rules."""
+    q = np.array([0.1, 0.2, 0.3, 0.9])
+    expected = _ext.quat_to_ypr.ufunc(q)
+    np.testing.assert_array_equal(_ext.quat_to_ypr(q.tolist()), expected)
+    np.testing.assert_array_equal(_ext.quat_to_ypr(q[None]), expected[None])
+    out = np.empty(3, np.float32)
+    assert _ext.quat_to_ypr(q, out=out) is out
+    np.testing.assert_array_equal(out, expected.astype(np.float32))
+    mixed = _ext.to_body(q.astype(np.float32), np.ones(3))
+    assert mixed.dtype == np.float64
+    np.testing.assert_array_equal(mixed, _ext.to_body.ufunc(q.astype(np.float32), np.ones(3)))
+    with pytest.raises(ValueError):
+        _ext.quat_to_ypr(np.ones(3))

@@ -18,6 +18,7 @@
 #include <fenv.h>
 #include <string.h>
 
+#include "direct.h"
 #include "module.h"
 #include "quatnav.h"
 #include "threads.h"
@@ -671,9 +672,11 @@ static void *spec_degrees_data[sizeof specs / sizeof specs[0]][2];
 
 static PyObject *make_gufunc(gufunc_spec *s, void **data, const char *name)
 {
-    return PyUFunc_FromFuncAndDataAndSignature(
-        s->loops, data, s->types, 2, s->nin, s->nout, PyUFunc_None, name,
-        "quatnav core gufunc; see the function of the same name in quatnav.", 0, s->signature);
+    return qn_direct_wrap(
+        PyUFunc_FromFuncAndDataAndSignature(
+            s->loops, data, s->types, 2, s->nin, s->nout, PyUFunc_None, name,
+            "quatnav core gufunc; see the function of the same name in quatnav.", 0, s->signature),
+        s->loops, data, s->types, s->nin, s->nout, s->signature);
 }
 
 /* The gufuncs of the 24 sequences, filled in by add_seq_gufuncs, in radians and, for
@@ -760,7 +763,7 @@ int qn_py_add_gufuncs(PyObject *m)
 {
     size_t k;
     import_umath1(-1);
-    if (PyModule_AddFunctions(m, methods) < 0)
+    if (qn_direct_init() < 0 || PyModule_AddFunctions(m, methods) < 0)
         return -1;
     for (k = 0; k < sizeof specs / sizeof specs[0]; k++) {
         gufunc_spec *s = &specs[k];
