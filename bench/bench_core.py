@@ -509,6 +509,16 @@ def table() -> tuple[dict[Key, list[float]], dict[Key, str]]:
     return growth, fastest
 
 
+def fresh_growth(repeat: int = 5) -> float:
+    """ns/element of copying into a new array at 10^7 over 10^6: the kernel's zeroing of
+    fresh pages, which every function writing a new output pays as well."""
+    per = []
+    for n in (10**6, 10**7):
+        src = np.ones(4 * n)
+        per.append(best_time(lambda src=src: np.copy(src), repeat=repeat) / n)
+    return per[1] / per[0]
+
+
 def verdict(ok: bool) -> str:
     return "met" if ok else "MISSED"
 
@@ -537,7 +547,10 @@ def targets(
             cells = [f"{t / t_floor:4.1f}x floor {verdict(t / t_floor <= 2):<6}"]
             if peer:
                 ratio = times[3] / t
-                cells.append(f"{ratio:6.1f}x {peer:<12} {verdict(ratio >= 3):<6}")
+                cell = f"{ratio:6.1f}x {peer:<12} {verdict(ratio >= 3):<6}"
+                if ratio < 3 and times[3] < 3 * t_floor:  # 3x the peer would beat the floor
+                    cell += f" (unmeetable: {peer} is {times[3] / t_floor:.1f}x the floor)"
+                cells.append(cell)
             else:
                 cells.append(f"{'(no peer has it)':<28}")
             if c.name.startswith(("quat_to_euler", "euler_to_quat")):
@@ -546,7 +559,10 @@ def targets(
                 cells.append(f"{t / t_ypr:4.2f}x quat_to_ypr (<= 3) {verdict(t / t_ypr <= 3)}")
             print(f"  {c.name:<20}{t / n * 1e9:6.2f} ns  " + "  ".join(cells))
         del x
-    print("\n  cost growth, ns/elem at 10^7 over 10^6 (target <= 1.5):")
+    print(
+        "\n  cost growth, ns/elem at 10^7 over 10^6 (target <= 1.5); a new output's floor, "
+        f"np.copyto into a fresh array of 32 bytes an element, grows {fresh_growth():.2f}x"
+    )
     for (name, dt), per in growth.items():
         ratio = per[2] / per[1]
         cells = f"{per[1] * 1e9:6.2f} -> {per[2] * 1e9:6.2f}  {ratio:4.2f}x {verdict(ratio <= 1.5)}"
