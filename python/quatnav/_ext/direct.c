@@ -25,7 +25,7 @@
 #include "direct.h"
 
 #define MAX_ARGS 4
-#define MAX_CORE 2 /* core dimensions of one operand */
+#define MAX_CORE 3 /* core dimensions of one operand */
 
 typedef struct {
     PyObject_HEAD
@@ -170,10 +170,12 @@ static PyTypeObject direct_type = {
  * ("(n,4)"), which only the ufunc's own call can size. */
 static int parse_cores(direct *d, const char *signature)
 {
-    int i = 0, j, k, ndims = 0;
+    int i = 0, k, ndims = 0;
     const char *c;
     for (c = signature; *c != '\0'; c++) {
         if (*c == '(') {
+            if (i == d->nargs)
+                return 0;
             d->ndim[i] = 0;
         } else if (*c == ')') {
             i++;
@@ -182,6 +184,8 @@ static int parse_cores(direct *d, const char *signature)
             for (; isdigit((unsigned char)*c); c++)
                 size = 10 * size + (*c - '0');
             c--;
+            if (d->ndim[i] == MAX_CORE)
+                return 0;
             d->shape[i][d->ndim[i]++] = size;
             for (k = 0; k < ndims && d->dims[1 + k] != size; k++)
                 ;
@@ -191,9 +195,6 @@ static int parse_cores(direct *d, const char *signature)
             return 0;
         }
     }
-    for (j = 0; j < i; j++)
-        if (d->ndim[j] > MAX_CORE)
-            return 0;
     d->dims[0] = 1;
     return i == d->nargs;
 }
