@@ -420,6 +420,60 @@ void qn_apply_delta_theta(qn_quat q0, const qn_vec3 *dtheta, size_t n, int conin
 void qn_apply_delta_thetaf(qn_quatf q0, const qn_vec3f *dtheta, size_t n, int coning,
                            qn_quatf *q_out);
 
+/* ---- SO(3) Jacobians for error-state filters --------------------------------- */
+
+/* The body-frame error delta_theta of an attitude estimate q_est is the rotation
+ * vector with q_true = qn_multiply(qn_rotvec_to_quat(delta_theta), q_est): the kind
+ * of rotation vector that a body rate omega makes in dt, delta_theta = omega dt
+ * (qn_propagate, qn_apply_delta_theta). With Exp(r) = qn_rotvec_to_quat(r), the
+ * right Jacobian J_r(phi) maps a change d of a rotation vector phi to the
+ * body-frame error it makes, the left one J_l(phi) to the reference-frame error:
+ *   Exp(phi + d) ~= qn_multiply(Exp(J_r(phi) d), Exp(phi))
+ *   Exp(phi + d) ~= qn_multiply(Exp(phi), Exp(J_l(phi) d))      (to first order in d)
+ * and the inverses go back, qn_quat_to_rotvec(qn_multiply(Exp(e), Exp(phi))) ~=
+ * phi + J_r^-1(phi) e. J_l(phi) = J_r(-phi) = J_r(phi)^T = R J_r(phi) with
+ * R = qn_quat_to_dcm(Exp(phi))^T (the body-to-reference matrix). Closed forms of
+ * Barfoot (2017) and Sola et al. (2018), with series where they cancel (small
+ * angles) and cot(theta/2) in the inverses, exact as |phi| approaches pi; the
+ * inverses are singular only at |phi| = 2 pi. phi in radians, any finite value;
+ * a non-finite component gives an all-NaN matrix. */
+qn_mat3 qn_so3_right_jacobian(qn_vec3 phi);
+qn_mat3f qn_so3_right_jacobianf(qn_vec3f phi);
+qn_mat3 qn_so3_left_jacobian(qn_vec3 phi);
+qn_mat3f qn_so3_left_jacobianf(qn_vec3f phi);
+qn_mat3 qn_so3_right_jacobian_inverse(qn_vec3 phi);
+qn_mat3f qn_so3_right_jacobian_inversef(qn_vec3f phi);
+qn_mat3 qn_so3_left_jacobian_inverse(qn_vec3 phi);
+qn_mat3f qn_so3_left_jacobian_inversef(qn_vec3f phi);
+
+/* ---- attitude uncertainty between representations ---------------------------- */
+
+/* M = d delta_theta / d(yaw, pitch, roll), the body-frame error (above) made by a
+ * change of the angles, to first order:
+ *   qn_ypr_to_quat(ypr + d) ~= qn_multiply(qn_rotvec_to_quat(M d), qn_ypr_to_quat(ypr));
+ * the matrix that maps yaw/pitch/roll rates to body rates,
+ *   M = [[-sin p, 0, 1], [cos p sin r, cos r, 0], [cos p cos r, -sin r, 0]],
+ * det M = -cos(pitch). Any finite angles [rad]; NaN otherwise. */
+qn_mat3 qn_ypr_error_jacobian(qn_ypr ypr);
+qn_mat3f qn_ypr_error_jacobianf(qn_yprf ypr);
+
+/* The covariance of the body-frame error from that of yaw, pitch, roll at the
+ * attitude ypr, and back: cov_error = M cov_ypr M^T and cov_ypr = M^-1 cov_error
+ * M^-T (first order). Angles in radians; the covariances in any one unit squared
+ * (M has no unit). Results are exactly symmetric (of the symmetric part of the
+ * input). NaN for non-finite input and, in qn_error_cov_to_ypr_cov, for a pitch
+ * outside (-pi/2, pi/2) with pi/2 as rounded to the precision (at +-90 degrees yaw
+ * and roll are not separate angles: M is singular).
+ * qn_ypr_std_to_error_cov takes standard deviations (VectorNav's YprU output,
+ * converted to radians), independent angles: cov_ypr = diag(std^2); a negative
+ * or NaN standard deviation gives NaN. */
+qn_mat3 qn_ypr_cov_to_error_cov(qn_ypr ypr, qn_mat3 cov_ypr);
+qn_mat3f qn_ypr_cov_to_error_covf(qn_yprf ypr, qn_mat3f cov_ypr);
+qn_mat3 qn_error_cov_to_ypr_cov(qn_ypr ypr, qn_mat3 cov_error);
+qn_mat3f qn_error_cov_to_ypr_covf(qn_yprf ypr, qn_mat3f cov_error);
+qn_mat3 qn_ypr_std_to_error_cov(qn_ypr ypr, qn_ypr std_ypr);
+qn_mat3f qn_ypr_std_to_error_covf(qn_yprf ypr, qn_yprf std_ypr);
+
 #ifdef __cplusplus
 }
 #endif

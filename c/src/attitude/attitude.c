@@ -45,6 +45,8 @@ typedef char qn_value_types_are_packed
 #include "euler.h"
 #include "operations.h"
 #include "kinematics.h"
+#include "so3.h"
+#include "uncertainty.h"
 #include "batch.h"
 #undef QN_REAL
 #undef QN_IS_FLOAT
@@ -71,4 +73,6 @@ typedef char qn_value_types_are_packed
 #include "euler.h"
 #include "operations.h"
 #include "kinematics.h"
+#include "so3.h"
+#include "uncertainty.h"
 #include "batch.h"

@@ -597,6 +597,16 @@ BATCH_1_1(quat_to_euler, quat_to_euler_seq_n, quat, euler)
 BATCH_1_1(euler_to_quat, euler_to_quat_seq_n, euler, quat)
 LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 
+/* SO(3) Jacobians and attitude uncertainty (issue 17, items 2 and 3) */
+LOOP_1_1(so3_right_jacobian, qn_so3_right_jacobian, vec3, mat3)
+LOOP_1_1(so3_left_jacobian, qn_so3_left_jacobian, vec3, mat3)
+LOOP_1_1(so3_right_jacobian_inverse, qn_so3_right_jacobian_inverse, vec3, mat3)
+LOOP_1_1(so3_left_jacobian_inverse, qn_so3_left_jacobian_inverse, vec3, mat3)
+LOOP_1_1(ypr_error_jacobian, qn_ypr_error_jacobian, ypr, mat3)
+LOOP_2_1(ypr_cov_to_error_cov, qn_ypr_cov_to_error_cov, ypr, mat3, mat3)
+LOOP_2_1(error_cov_to_ypr_cov, qn_error_cov_to_ypr_cov, ypr, mat3, mat3)
+LOOP_2_1(ypr_std_to_error_cov, qn_ypr_std_to_error_cov, ypr, ypr, mat3)
+
 /* float loop first: numpy picks the first loop the inputs cast to safely */
 #define LOOPS(NAME) {NAME##_f, NAME##_d}
 #define TYPES2 {NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE}
@@ -653,6 +663,18 @@ static gufunc_spec specs[] = {
     {"mrp_to_quat", LOOPS(mrp_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
     {"quat_to_gibbs", LOOPS(quat_to_gibbs), TYPES2, 1, 1, "(4)->(3)", 0},
     {"gibbs_to_quat", LOOPS(gibbs_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    /* SO(3) Jacobians and attitude uncertainty (issue 17, items 2 and 3); degrees are
+     * converted by the Python wrappers (plain loops) */
+    {"so3_right_jacobian", LOOPS(so3_right_jacobian), TYPES2, 1, 1, "(3)->(3,3)", 0},
+    {"so3_left_jacobian", LOOPS(so3_left_jacobian), TYPES2, 1, 1, "(3)->(3,3)", 0},
+    {"so3_right_jacobian_inverse", LOOPS(so3_right_jacobian_inverse), TYPES2, 1, 1,
+     "(3)->(3,3)", 0},
+    {"so3_left_jacobian_inverse", LOOPS(so3_left_jacobian_inverse), TYPES2, 1, 1, "(3)->(3,3)",
+     0},
+    {"ypr_error_jacobian", LOOPS(ypr_error_jacobian), TYPES2, 1, 1, "(3)->(3,3)", 0},
+    {"ypr_cov_to_error_cov", LOOPS(ypr_cov_to_error_cov), TYPES3, 2, 1, "(3),(3,3)->(3,3)", 0},
+    {"error_cov_to_ypr_cov", LOOPS(error_cov_to_ypr_cov), TYPES3, 2, 1, "(3),(3,3)->(3,3)", 0},
+    {"ypr_std_to_error_cov", LOOPS(ypr_std_to_error_cov), TYPES3, 2, 1, "(3),(3)->(3,3)", 0},
 };
 
 /* Made once per Euler sequence; the module attribute of each name is a dict
