@@ -63,6 +63,7 @@ py.install_sources(
   'python/quatnav/_kinematics.py',
   'python/quatnav/_operations.py',
   'python/quatnav/_threads.py',
+  'python/quatnav/_uncertainty.py',
   'python/quatnav/interop.py',
   'python/quatnav/vn.py',
   'python/quatnav/cli.py',

@@ -24,6 +24,7 @@ from quatnav import (
     _kinematics,
     _operations,
     _threads,
+    _uncertainty,
     _view,
     interop,
 )
@@ -121,7 +122,7 @@ def test_out_checked(rng: np.random.Generator, name: str) -> None:
 
 
 def test_public_names_declared_once() -> None:
-    modules = (_attitude, _euler, _kinematics, _operations, _threads, _view)
+    modules = (_attitude, _euler, _kinematics, _operations, _threads, _uncertainty, _view)
     names = [name for m in modules for name in m.__all__]
     assert qn.__all__ == names
     assert len(set(names)) == len(names)

@@ -10,12 +10,13 @@ import importlib
 from typing import Any
 
 # The package's public names are those of its modules' __all__, each declared once there.
-from . import _attitude, _euler, _kinematics, _operations, _threads
+from . import _attitude, _euler, _kinematics, _operations, _threads, _uncertainty
 from ._attitude import *
 from ._euler import *
 from ._kinematics import *
 from ._operations import *
 from ._threads import *
+from ._uncertainty import *
 
 __version__ = "0.1.0"
 
@@ -29,6 +30,7 @@ __all__ = [
     *_kinematics.__all__,
     *_operations.__all__,
     *_threads.__all__,
+    *_uncertainty.__all__,
     *_ON_FIRST_USE,
 ]
 

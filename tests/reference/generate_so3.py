@@ -34,7 +34,7 @@ from pathlib import Path
 from mpmath import mp, mpf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from generate import (  # noqa: E402
+from generate import (
     DATA,
     F32,
     F64,
@@ -61,7 +61,10 @@ def skew(v: Sequence[mpf]) -> Mat:
     return [[mpf(0), -z, y], [z, mpf(0), -x], [-y, x, mpf(0)]]
 
 
-def flat(a: Mat) -> list[mpf]:
+def flat(a: Mat | mp.matrix) -> list[mpf]:
+    """Row-major entries of a nested list or an mpmath matrix."""
+    if isinstance(a, mp.matrix):
+        return [a[i, j] for i in range(3) for j in range(3)]
     return [a[i][j] for i in range(3) for j in range(3)]
 
 
@@ -219,8 +222,10 @@ def ypr_cases(p: Prec, rng: random.Random, n_random: int, lock: bool) -> list[tu
 
 def random_cov(p: Prec, rng: random.Random) -> tuple[float, ...]:
     """A symmetric positive definite 3x3, rounded symmetric: L L^T with a random L."""
-    low = [[uniform(rng, -1, 1) if j < i else uniform(rng, 0.1, 1) if j == i else 0 for j in range(3)]
-           for i in range(3)]
+    low = [
+        [uniform(rng, -1, 1) if j < i else uniform(rng, 0.1, 1) if j == i else 0 for j in range(3)]
+        for i in range(3)
+    ]
     cov = [[sum(low[i][k] * low[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
     return tuple(p.rnd(cov[min(i, j)][max(i, j)]) for i in range(3) for j in range(3))
 
@@ -234,19 +239,18 @@ def jacobian_rows(cases: list[tuple[str, tuple]]) -> list[Row]:
         jr = right_jacobian_series(phi)
         jl = right_jacobian_series([-v for v in phi])
         jr_inv, jl_inv = mp.inverse(jr), mp.inverse(jl)
-        as_list = lambda m: [[m[i, j] for j in range(3)] for i in range(3)]  # noqa: E731
         if "tiny" not in label:  # (t - sin t) / t^3 would need 600 digits there
             cf_jr, cf_jr_inv = closed_forms(phi)
-            check(rel_diff(flat(as_list(cf_jr)), flat(as_list(jr))) < TOL, f"J_r form {label}")
+            check(rel_diff(flat(cf_jr), flat(jr)) < TOL, f"J_r form {label}")
             check(
-                rel_diff(flat(as_list(cf_jr_inv)), flat(as_list(jr_inv))) < TOL,
+                rel_diff(flat(cf_jr_inv), flat(jr_inv)) < TOL,
                 f"J_r^-1 closed form {label}",
             )
-        check(rel_diff(flat(as_list(jl)), flat(as_list(jr.T))) < TOL, f"J_l = J_r^T {label}")
+        check(rel_diff(flat(jl), flat(jr.T)) < TOL, f"J_l = J_r^T {label}")
         if n % 5 == 0 and "tiny" not in label:
             by_identity = body_error_of_perturbation(phi)
-            check(rel_diff(flat(by_identity), flat(as_list(jr))) < mpf("1e-30"), f"J_r {label}")
-        out = [*flat(as_list(jr)), *flat(as_list(jl)), *flat(as_list(jr_inv)), *flat(as_list(jl_inv))]
+            check(rel_diff(flat(by_identity), flat(jr)) < mpf("1e-30"), f"J_r {label}")
+        out = [*flat(jr), *flat(jl), *flat(jr_inv), *flat(jl_inv)]
         rows.append((label, phi, out))
     return rows
 
@@ -271,17 +275,19 @@ def cov_rows(cases: list[tuple[str, tuple]], p: Prec, rng: random.Random) -> lis
         m = mp.matrix(rate_matrix(ypr))
         m_inv = mp.inverse(m)
         fwd, back = m * s * m.T, m_inv * s * m_inv.T
-        check(rel_diff(flat([[(m_inv * fwd * m_inv.T)[i, j] for j in range(3)] for i in range(3)]),
-                       list(s)) < TOL, f"cov round trip {label}")
-        out = [fwd[i, j] for i in range(3) for j in range(3)] + [
-            back[i, j] for i in range(3) for j in range(3)
-        ]
+        check(rel_diff(flat(m_inv * fwd * m_inv.T), flat(s)) < TOL, f"cov round trip {label}")
+        out = flat(fwd) + flat(back)
         rows.append((label, (*ypr, *cov), out))
     return rows
 
 
-def write(name: str, cols_in: Sequence[str], cols_out: Sequence[str], rows: Sequence[Row],
-          notes: Sequence[str]) -> int:
+def write(
+    name: str,
+    cols_in: Sequence[str],
+    cols_out: Sequence[str],
+    rows: Sequence[Row],
+    notes: Sequence[str],
+) -> int:
     labels = [r[0] for r in rows]
     check(len(set(labels)) == len(labels), f"duplicate labels in {name}")
     lines = [
@@ -294,8 +300,11 @@ def write(name: str, cols_in: Sequence[str], cols_out: Sequence[str], rows: Sequ
     for label, xin, yout in rows:
         check(len(xin) == len(cols_in) and len(yout) == len(cols_out), f"row {label}")
         check(all(math.isfinite(v) for v in xin), f"non-finite input in {label}")
-        lines.append(" ".join([label, *(repr(float(v)) for v in xin),
-                               *(mp.nstr(v, OUT_DIGITS) for v in yout)]))
+        lines.append(
+            " ".join(
+                [label, *(repr(float(v)) for v in xin), *(mp.nstr(v, OUT_DIGITS) for v in yout)]
+            )
+        )
     (DATA / f"{name}.txt").write_text("\n".join(lines) + "\n")
     return len(rows)
 
