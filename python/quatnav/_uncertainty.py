@@ -65,6 +65,7 @@ def so3_right_jacobian(phi: ArrayLike, degrees: bool = False, out: Array | None 
        2017, §7.1.3.
     .. [2] J. Sola, J. Deray and D. Atchuthan, "A micro Lie theory for state estimation
        in robotics", arXiv:1812.01537, 2018, eqs. 143-146.
+
     Examples
     --------
     A change of the rotation vector along its own axis is the same change of the
@@ -108,6 +109,7 @@ def so3_left_jacobian(phi: ArrayLike, degrees: bool = False, out: Array | None =
        2017, §7.1.3.
     .. [2] J. Sola, J. Deray and D. Atchuthan, "A micro Lie theory for state estimation
        in robotics", arXiv:1812.01537, 2018, eqs. 143-146.
+
     Examples
     --------
     >>> import numpy as np
@@ -155,6 +157,7 @@ def so3_right_jacobian_inverse(
        2017, §7.1.3.
     .. [2] J. Sola, J. Deray and D. Atchuthan, "A micro Lie theory for state estimation
        in robotics", arXiv:1812.01537, 2018, eqs. 143-146.
+
     Examples
     --------
     Half a turn about z:
@@ -199,6 +202,7 @@ def so3_left_jacobian_inverse(
        2017, §7.1.3.
     .. [2] J. Sola, J. Deray and D. Atchuthan, "A micro Lie theory for state estimation
        in robotics", arXiv:1812.01537, 2018, eqs. 143-146.
+
     Examples
     --------
     >>> import numpy as np
