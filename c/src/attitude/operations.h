@@ -136,8 +136,17 @@ QN_VEC3 QN_S(qn_quat_to_rotvec)(QN_QUAT q)
 static QN_REAL QN_S(half_angle4)(const QN_QUAT *a, QN_QUAT *b)
 {
     QN_REAL d[4], sx, sy, sz, sw, d2;
+    QN_REAL dot = a->x * b->x + a->y * b->y + a->z * b->z + a->w * b->w;
     int e;
-    if (a->x * b->x + a->y * b->y + a->z * b->z + a->w * b->w < 0)
+    if (dot == 0) {
+        /* a turn of 180 degrees, where b and -b are equally near: the nearer as rounded,
+         * so that -a and -b give the same bits */
+        d[0] = a->x - b->x, d[1] = a->y - b->y, d[2] = a->z - b->z, d[3] = a->w - b->w;
+        sx = a->x + b->x, sy = a->y + b->y, sz = a->z + b->z, sw = a->w + b->w;
+        dot = (sx * sx + sy * sy + sz * sz + sw * sw) -
+              (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + d[3] * d[3]);
+    }
+    if (dot < 0)
         b->x = -b->x, b->y = -b->y, b->z = -b->z, b->w = -b->w;
     d[0] = a->x - b->x, d[1] = a->y - b->y, d[2] = a->z - b->z, d[3] = a->w - b->w;
     sx = a->x + b->x, sy = a->y + b->y, sz = a->z + b->z, sw = a->w + b->w;

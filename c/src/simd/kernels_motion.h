@@ -37,17 +37,18 @@ QN_VFN void QN_V(rate4)(const VR q[4], const VR w[3], VR k[4])
 }
 
 /* mirrors half_angle4 (c/src/attitude/operations.h) on unit a and b: b is negated where
- * a . b < 0, and *half = atan2(|a - b|, |a + b|). Returns the lanes whose |a - b|^2
- * scale_norm2 would rescale (a - b = 0 is not one: it gives 0 either way) */
+ * a . b < 0 (where a . b = 0, where |a + b| < |a - b|), and *half = atan2(|a - b|,
+ * |a + b|) of the b kept: the differences and sums of a and b swap where b is negated.
+ * Returns the lanes whose |a - b|^2 scale_norm2 would rescale (a - b = 0 is not one: it
+ * gives 0 either way) */
 QN_VFN int QN_V(half_angle4)(const VR a[4], VR b[4], VR *half)
 {
-    VR d[4], s[4], d2, s2;
-    VM neg = V_LT(V_ADD(V_ADD(V_ADD(V_MUL(a[0], b[0]), V_MUL(a[1], b[1])), V_MUL(a[2], b[2])),
-                        V_MUL(a[3], b[3])),
-                  QN_VC(0));
+    VR d[4], s[4], d2, s2, dot, kept_d2, kept_s2;
+    VM neg;
     int i;
+    dot = V_ADD(V_ADD(V_ADD(V_MUL(a[0], b[0]), V_MUL(a[1], b[1])), V_MUL(a[2], b[2])),
+                V_MUL(a[3], b[3]));
     for (i = 0; i < 4; i++) {
-        b[i] = V_NEG_IF(neg, b[i]);
         d[i] = V_SUB(a[i], b[i]);
         s[i] = V_ADD(a[i], b[i]);
     }
@@ -55,9 +56,16 @@ QN_VFN int QN_V(half_angle4)(const VR a[4], VR b[4], VR *half)
                V_MUL(d[3], d[3]));
     s2 = V_ADD(V_ADD(V_ADD(V_MUL(s[0], s[0]), V_MUL(s[1], s[1])), V_MUL(s[2], s[2])),
                V_MUL(s[3], s[3]));
+    neg = V_LT(V_SEL(V_EQ(dot, QN_VC(0)), V_SUB(s2, d2), dot), QN_VC(0));
+    for (i = 0; i < 4; i++) {
+        b[i] = V_NEG_IF(neg, b[i]);
+        d[i] = V_SEL(neg, s[i], d[i]); /* a - b of the b kept */
+    }
+    kept_d2 = V_SEL(neg, s2, d2);
+    kept_s2 = V_SEL(neg, d2, s2);
     /* a . b >= 0 for unit a and b: |a + b| >= sqrt(2), |a - b| <= sqrt(2) */
-    *half = QN_V(atan2_known)(V_SQRT(d2), V_SQRT(s2), QN_V_X_POSITIVE | QN_V_BOUNDED);
-    return QN_V_OFF_RANGE(d2) & (M_BITS(QN_V_ZERO4(d[0], d[1], d[2], d[3])) ^ M_ALL_BITS);
+    *half = QN_V(atan2_known)(V_SQRT(kept_d2), V_SQRT(kept_s2), QN_V_X_POSITIVE | QN_V_BOUNDED);
+    return QN_V_OFF_RANGE(kept_d2) & (M_BITS(QN_V_ZERO4(d[0], d[1], d[2], d[3])) ^ M_ALL_BITS);
 }
 
 /* mirrors sinc (operations.h): sin(x)/x, 1 at 0 */

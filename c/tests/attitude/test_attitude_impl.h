@@ -285,6 +285,24 @@ static void QN_S(test_operations)(void)
     /* angles and interpolation */
     CHECK(QN_S(qn_angle_between)(p, QN_S(quat)(-p.x, -p.y, -p.z, -p.w)) == 0, "angle to -p is 0");
     {
+        /* a . b = 0 exactly (180 degrees): the same bits for either sign of either, in
+         * the single-value function and in every lane of the batch function */
+        QUAT a[16], b[16];
+        QN_REAL batch[16], angle;
+        int k, same = 1;
+        for (k = 0; k < 16; k++) {
+            QN_REAL sa = k & 1 ? -1 : 1, sb = k & 2 ? -1 : 1;
+            a[k] = QN_S(quat)(sa, sa, sa, sa);
+            b[k] = QN_S(quat)(-sb, 0, 0, sb);
+        }
+        angle = QN_S(qn_angle_between)(a[0], b[0]);
+        QN_S(qn_angle_between_n)(a, b, batch, 16);
+        for (k = 0; k < 16; k++)
+            same &= QN_S(qn_angle_between)(a[k], b[k]) == angle && batch[k] == angle;
+        CHECK(same, "angle_between at 180 degrees does not depend on the signs");
+        CHECK(fabs(angle - (QN_REAL)QN_PI) <= 2 * TOL, "that angle is pi");
+    }
+    {
         QUAT raw = QN_S(quat)(0.1, -0.7, 0.2, 0.6), n = QN_S(qn_normalize)(raw);
         r = QN_S(qn_slerp)(raw, q, 0);
         CHECK(r.x == n.x && r.y == n.y && r.z == n.z && r.w == n.w,
