@@ -42,6 +42,14 @@ typedef struct { double m[3][3]; } qn_dcm;             /* m[i][j] = C_ij, v_body
 typedef struct { float m[3][3]; } qn_dcmf;
 typedef struct { double m[3][3]; } qn_mat3;            /* any 3x3 matrix (Jacobian, covariance) */
 typedef struct { float m[3][3]; } qn_mat3f;
+typedef struct { double m[3][4]; } qn_mat3x4;          /* 3 rows, 4 columns (a Jacobian) */
+typedef struct { float m[3][4]; } qn_mat3x4f;
+typedef struct { double m[4][3]; } qn_mat4x3;          /* 4 rows, 3 columns */
+typedef struct { float m[4][3]; } qn_mat4x3f;
+typedef struct { double m[4][4]; } qn_mat4;
+typedef struct { float m[4][4]; } qn_mat4f;
+typedef struct { double m[3][3][4]; } qn_mat3x3x4;     /* m[i][j][k] (the DCM's Jacobian) */
+typedef struct { float m[3][3][4]; } qn_mat3x3x4f;
 typedef struct { qn_vec3 axis; double angle; } qn_axis_angle;
 typedef struct { qn_vec3f axis; float angle; } qn_axis_anglef;
 
@@ -274,6 +282,80 @@ void qn_align_add(qn_align_acc *acc, qn_vec3 v_ref, qn_vec3 v_body, double weigh
 void qn_align_addf(qn_align_accf *acc, qn_vec3f v_ref, qn_vec3f v_body, float weight);
 qn_quat qn_align_result(const qn_align_acc *acc);
 qn_quatf qn_align_resultf(const qn_align_accf *acc);
+
+/* ---- Jacobians ------------------------------------------------------------ */
+
+/* The plain derivative in R^n of a function as the core computes it, at the given
+ * input: J.m[i][k] = d out_i / d in_k (the function's outputs and inputs in their
+ * struct order: q0..q3 = x, y, z, w; yaw, pitch, roll; C_ij row-major). Where a
+ * function treats q as q/|q| the derivative includes that normalization, so a
+ * scale-invariant function has J q = 0 (and J(s q) = J(q)/s). Where the derivative
+ * does not exist (a kink, or a jump of the function) every entry is NaN; where only a
+ * formula divides by zero, the exact limit is returned (small-angle series). Invalid
+ * input (as for the function) gives NaN in every entry. Functions of two inputs return
+ * both Jacobians. No degrees versions: scale by pi/180 where angles are degrees. */
+
+/* d(yaw, pitch, roll)/d(q0..q3) of qn_quat_to_ypr. At exact gimbal lock
+ * (cos(pitch) == 0 for the given q) NaN: yaw and roll are no functions of q there,
+ * and pitch has a kink; yaw's and roll's rows grow as 1/cos(pitch) towards it. */
+qn_mat3x4 qn_quat_to_ypr_jacobian(qn_quat q);
+qn_mat3x4f qn_quat_to_ypr_jacobianf(qn_quatf q);
+
+/* d(q0..q3)/d(yaw, pitch, roll) of qn_ypr_to_quat: the columns are the Hamilton
+ * products 1/2 e_z q, 1/2 u q with u = [-sin yaw, cos yaw, 0], and 1/2 q e_x (vectors
+ * as pure quaternions) of the q returned, the derivative of the sign (q3 >= 0) that
+ * the function picks; for every finite input. */
+qn_mat4x3 qn_ypr_to_quat_jacobian(qn_ypr ypr);
+qn_mat4x3f qn_ypr_to_quat_jacobianf(qn_yprf ypr);
+
+/* d C_ij / d q_k of qn_quat_to_dcm, in m[i][j][k]: with the AN002 §3 matrix R(q)
+ * before division by |q|^2, (dR_ij/dq_k - 2 q_k C_ij) / |q|^2. */
+qn_mat3x3x4 qn_quat_to_dcm_jacobian(qn_quat q);
+qn_mat3x3x4f qn_quat_to_dcm_jacobianf(qn_quatf q);
+
+/* d r / d(q0..q3) of qn_quat_to_rotvec. At angle 0 the limit, [2/w I, 0]; at exactly
+ * 180 degrees (w == 0, either sign) NaN: r jumps to -r there. */
+qn_mat3x4 qn_quat_to_rotvec_jacobian(qn_quat q);
+qn_mat3x4f qn_quat_to_rotvec_jacobianf(qn_quatf q);
+
+/* d(q0..q3)/d r of qn_rotvec_to_quat; smooth everywhere, [1/2 I; 0] at r = 0. */
+qn_mat4x3 qn_rotvec_to_quat_jacobian(qn_vec3 r);
+qn_mat4x3f qn_rotvec_to_quat_jacobianf(qn_vec3f r);
+
+/* d p / d(q0..q3) of qn_quat_to_mrp. At exactly 180 degrees (w == 0, either sign)
+ * NaN: the shadow set switches there, p jumps to -p. */
+qn_mat3x4 qn_quat_to_mrp_jacobian(qn_quat q);
+qn_mat3x4f qn_quat_to_mrp_jacobianf(qn_quatf q);
+
+/* d(q0..q3)/d p of qn_mrp_to_quat, 2/(1+|p|^2) [I - 2 p p^T/(1+|p|^2); -2 p^T/(1+|p|^2)];
+ * smooth everywhere, tending to 0 as |p| -> inf (360 degrees). */
+qn_mat4x3 qn_mrp_to_quat_jacobian(qn_vec3 p);
+qn_mat4x3f qn_mrp_to_quat_jacobianf(qn_vec3f p);
+
+/* Both Jacobians of v_out = qn_to_body(q, v) or qn_to_ref(q, v): wrt_q = d v_out/d q
+ * (3x4, sum_j dC_ij/dq_k v_j, or with C^T), wrt_v = d v_out/d v (C, or C^T). */
+typedef struct { qn_mat3x4 wrt_q; qn_mat3 wrt_v; } qn_rotate_jacobians;
+typedef struct { qn_mat3x4f wrt_q; qn_mat3f wrt_v; } qn_rotate_jacobiansf;
+qn_rotate_jacobians qn_to_body_jacobian(qn_quat q, qn_vec3 v_ref);
+qn_rotate_jacobiansf qn_to_body_jacobianf(qn_quatf q, qn_vec3f v_ref);
+qn_rotate_jacobians qn_to_ref_jacobian(qn_quat q, qn_vec3 v_body);
+qn_rotate_jacobiansf qn_to_ref_jacobianf(qn_quatf q, qn_vec3f v_body);
+
+/* Both Jacobians of r = qn_multiply(p, q), which is bilinear:
+ * r == wrt_p p == wrt_q q; wrt_p's column k is qn_multiply(e_k, q), wrt_q's is
+ * qn_multiply(p, e_k). NaN everywhere if p or q has a non-finite component. */
+typedef struct { qn_mat4 wrt_p, wrt_q; } qn_multiply_jacobians;
+typedef struct { qn_mat4f wrt_p, wrt_q; } qn_multiply_jacobiansf;
+qn_multiply_jacobians qn_multiply_jacobian(qn_quat p, qn_quat q);
+qn_multiply_jacobiansf qn_multiply_jacobianf(qn_quatf p, qn_quatf q);
+
+/* Both Jacobians of qdot = qn_quat_rate(q, omega), which is bilinear:
+ * qdot == wrt_q q == wrt_omega omega, wrt_omega = 1/2 Xi(q) (AN002 §5's matrix
+ * without its first column). Invalid input as for qn_quat_rate. */
+typedef struct { qn_mat4 wrt_q; qn_mat4x3 wrt_omega; } qn_quat_rate_jacobians;
+typedef struct { qn_mat4f wrt_q; qn_mat4x3f wrt_omega; } qn_quat_rate_jacobiansf;
+qn_quat_rate_jacobians qn_quat_rate_jacobian(qn_quat q, qn_vec3 omega_body);
+qn_quat_rate_jacobiansf qn_quat_rate_jacobianf(qn_quatf q, qn_vec3f omega_body);
 
 /* ---- batches ---------------------------------------------------------------- */
 

@@ -24,6 +24,10 @@ typedef char qn_value_types_are_packed
              QN_PACKED(qn_ypr, double, 3) && QN_PACKED(qn_yprf, float, 3) &&
              QN_PACKED(qn_dcm, double, 9) && QN_PACKED(qn_dcmf, float, 9) &&
              QN_PACKED(qn_mat3, double, 9) && QN_PACKED(qn_mat3f, float, 9) &&
+             QN_PACKED(qn_mat3x4, double, 12) && QN_PACKED(qn_mat3x4f, float, 12) &&
+             QN_PACKED(qn_mat4x3, double, 12) && QN_PACKED(qn_mat4x3f, float, 12) &&
+             QN_PACKED(qn_mat4, double, 16) && QN_PACKED(qn_mat4f, float, 16) &&
+             QN_PACKED(qn_mat3x3x4, double, 36) && QN_PACKED(qn_mat3x3x4f, float, 36) &&
              QN_PACKED(qn_euler, double, 3) && QN_PACKED(qn_eulerf, float, 3)
          ? 1
          : -1];
@@ -45,6 +49,7 @@ typedef char qn_value_types_are_packed
 #include "euler.h"
 #include "operations.h"
 #include "kinematics.h"
+#include "jacobians.h"
 #include "batch.h"
 #undef QN_REAL
 #undef QN_IS_FLOAT
@@ -71,4 +76,5 @@ typedef char qn_value_types_are_packed
 #include "euler.h"
 #include "operations.h"
 #include "kinematics.h"
+#include "jacobians.h"
 #include "batch.h"

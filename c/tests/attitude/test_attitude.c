@@ -34,6 +34,7 @@ static long random_inputs = 1000000;
 #define FD_TOL 1e-8
 #include "test_attitude_impl.h"
 #include "test_scalar_batch.h"
+#include "test_jacobians.h"
 #undef QN_REAL
 #undef QN_S
 #undef QN_M
@@ -55,6 +56,7 @@ static long random_inputs = 1000000;
 #define FD_TOL 1e-2
 #include "test_attitude_impl.h"
 #include "test_scalar_batch.h"
+#include "test_jacobians.h"
 
 /* ---- reference data: "label in... out..." per line, '#' comments ---- */
 
@@ -417,6 +419,8 @@ int main(int argc, char **argv)
     test_all();
     test_allf();
     test_coning();
+    test_jacobians();
+    test_jacobiansf();
     test_scalar_batch(argc > 1 ? argv[1] : NULL);
     test_scalar_batchf(argc > 1 ? argv[1] : NULL);
     test_scalar_batch_vectors(argc > 1 ? argv[1] : NULL);
