@@ -60,6 +60,7 @@ py.install_sources(
   'python/quatnav/_api.py',
   'python/quatnav/_attitude.py',
   'python/quatnav/_euler.py',
+  'python/quatnav/_jacobians.py',
   'python/quatnav/_kinematics.py',
   'python/quatnav/_operations.py',
   'python/quatnav/_threads.py',

@@ -21,6 +21,7 @@ from quatnav import (
     _attitude,
     _euler,
     _ext,
+    _jacobians,
     _kinematics,
     _operations,
     _threads,
@@ -50,8 +51,12 @@ def test_every_array_function_has_out() -> None:
 
 
 def test_angles_in_or_out_have_degrees() -> None:
-    """Body rates are rad/s as the sensor sends them; angles (radians) have degrees=."""
-    with_angles = [f for f in PUBLIC if "radians" in documented_sections(f)]
+    """Body rates are rad/s as the sensor sends them; angles (radians) have degrees=.
+    Not the Jacobians: their units in degrees are one product for the caller (see
+    quatnav._jacobians), and their loops are no batch loops with degrees twins."""
+    jacobians = [f for f in PUBLIC if f.__name__.endswith("_jacobian")]
+    assert all("degrees" not in inspect.signature(f).parameters for f in jacobians)
+    with_angles = [f for f in PUBLIC if "radians" in documented_sections(f) and f not in jacobians]
     assert len(with_angles) >= 14
     for func in with_angles:
         param = inspect.signature(func).parameters.get("degrees")
@@ -121,7 +126,7 @@ def test_out_checked(rng: np.random.Generator, name: str) -> None:
 
 
 def test_public_names_declared_once() -> None:
-    modules = (_attitude, _euler, _kinematics, _operations, _threads, _view)
+    modules = (_attitude, _euler, _jacobians, _kinematics, _operations, _threads, _view)
     names = [name for m in modules for name in m.__all__]
     assert qn.__all__ == names
     assert len(set(names)) == len(names)

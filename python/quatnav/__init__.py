@@ -10,9 +10,10 @@ import importlib
 from typing import Any
 
 # The package's public names are those of its modules' __all__, each declared once there.
-from . import _attitude, _euler, _kinematics, _operations, _threads
+from . import _attitude, _euler, _jacobians, _kinematics, _operations, _threads
 from ._attitude import *
 from ._euler import *
+from ._jacobians import *
 from ._kinematics import *
 from ._operations import *
 from ._threads import *
@@ -26,6 +27,7 @@ _ON_FIRST_USE = {"View": "_view", "view": "_view"}
 __all__ = [
     *_attitude.__all__,
     *_euler.__all__,
+    *_jacobians.__all__,
     *_kinematics.__all__,
     *_operations.__all__,
     *_threads.__all__,

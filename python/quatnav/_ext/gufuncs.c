@@ -85,6 +85,51 @@ typedef int qn_boolf;
                    {DCM_AT(T, p, st, 2, 0), DCM_AT(T, p, st, 2, 1), DCM_AT(T, p, st, 2, 2)}}})
 #define STORE_mat3 STORE_dcm
 
+/* the Jacobians' matrices, named by shape (rows x columns), and the DCM's (3,3,4) */
+#define ROW3_AT(T, p, st, i)                                                                   \
+    {DCM_AT(T, p, st, i, 0), DCM_AT(T, p, st, i, 1), DCM_AT(T, p, st, i, 2)}
+#define ROW4_AT(T, p, st, i)                                                                   \
+    {DCM_AT(T, p, st, i, 0), DCM_AT(T, p, st, i, 1), DCM_AT(T, p, st, i, 2), DCM_AT(T, p, st, i, 3)}
+#define STORE_MAT(T, p, st, v, rows, cols)                                                     \
+    do {                                                                                       \
+        int i_, j_;                                                                            \
+        for (i_ = 0; i_ < (rows); i_++)                                                        \
+            for (j_ = 0; j_ < (cols); j_++)                                                    \
+                DCM_AT(T, p, st, i_, j_) = (v).m[i_][j_];                                      \
+    } while (0)
+#define NCORE_mat3x4 2
+#define LOAD_mat3x4(S, T, p, st)                                                               \
+    ((qn_mat3x4##S){{ROW4_AT(T, p, st, 0), ROW4_AT(T, p, st, 1), ROW4_AT(T, p, st, 2)}})
+#define STORE_mat3x4(T, p, st, v) STORE_MAT(T, p, st, v, 3, 4)
+#define NCORE_mat4x3 2
+#define LOAD_mat4x3(S, T, p, st)                                                               \
+    ((qn_mat4x3##S){                                                                           \
+        {ROW3_AT(T, p, st, 0), ROW3_AT(T, p, st, 1), ROW3_AT(T, p, st, 2), ROW3_AT(T, p, st, 3)}})
+#define STORE_mat4x3(T, p, st, v) STORE_MAT(T, p, st, v, 4, 3)
+#define NCORE_mat4 2
+#define LOAD_mat4(S, T, p, st)                                                                 \
+    ((qn_mat4##S){                                                                             \
+        {ROW4_AT(T, p, st, 0), ROW4_AT(T, p, st, 1), ROW4_AT(T, p, st, 2), ROW4_AT(T, p, st, 3)}})
+#define STORE_mat4(T, p, st, v) STORE_MAT(T, p, st, v, 4, 4)
+#define NCORE_mat3x3x4 3
+#define T334_AT(T, p, st, i, j, k) AT(T, p, (i) * (st)[0] + (j) * (st)[1] + (k) * (st)[2])
+#define FIBER4_AT(T, p, st, i, j)                                                              \
+    {T334_AT(T, p, st, i, j, 0), T334_AT(T, p, st, i, j, 1), T334_AT(T, p, st, i, j, 2),        \
+     T334_AT(T, p, st, i, j, 3)}
+#define MATRIX34_AT(T, p, st, i)                                                               \
+    {FIBER4_AT(T, p, st, i, 0), FIBER4_AT(T, p, st, i, 1), FIBER4_AT(T, p, st, i, 2)}
+#define LOAD_mat3x3x4(S, T, p, st)                                                             \
+    ((qn_mat3x3x4##S){                                                                         \
+        {MATRIX34_AT(T, p, st, 0), MATRIX34_AT(T, p, st, 1), MATRIX34_AT(T, p, st, 2)}})
+#define STORE_mat3x3x4(T, p, st, v)                                                            \
+    do {                                                                                       \
+        int i_, j_, k_;                                                                        \
+        for (i_ = 0; i_ < 3; i_++)                                                             \
+            for (j_ = 0; j_ < 3; j_++)                                                         \
+                for (k_ = 0; k_ < 4; k_++)                                                     \
+                    T334_AT(T, p, st, i_, j_, k_) = (v).m[i_][j_][k_];                         \
+    } while (0)
+
 /* The core reports invalid input as NaN; the floating-point flags it raises on
  * the way (e.g. for a NaN input) would only make numpy warn about it again. So
  * each loop clears the flags numpy warns of that it raised itself, keeping those
@@ -137,6 +182,27 @@ typedef int qn_boolf;
         END_LOOP;                                                                              \
     }
 
+/* two inputs -> two outputs: FN returns the struct PAIR of the two, fields F0 and F1 */
+#define LOOP_2_2(NAME, FN, IN0, IN1, PAIR, OUT0, F0, OUT1, F1)                                \
+    LOOP_2_2_T(NAME##_d, FN, , double, IN0, IN1, PAIR, OUT0, F0, OUT1, F1)                     \
+    LOOP_2_2_T(NAME##_f, FN##f, f, float, IN0, IN1, PAIR, OUT0, F0, OUT1, F1)
+#define LOOP_2_2_T(NAME, FN, S, T, IN0, IN1, PAIR, OUT0, F0, OUT1, F1)                         \
+    static void NAME(char **args, npy_intp const *dims, npy_intp const *steps, void *data)     \
+    {                                                                                          \
+        const npy_intp *core0 = steps + 4, *core1 = core0 + NCORE_##IN0;                       \
+        const npy_intp *core2 = core1 + NCORE_##IN1, *core3 = core2 + NCORE_##OUT0;            \
+        npy_intp i;                                                                            \
+        BEGIN_LOOP;                                                                            \
+        (void)data;                                                                            \
+        for (i = 0; i < dims[0]; i++) {                                                        \
+            qn_##PAIR##S r = FN(LOAD_##IN0(S, T, args[0] + i * steps[0], core0),               \
+                                LOAD_##IN1(S, T, args[1] + i * steps[1], core1));              \
+            STORE_##OUT0(T, args[2] + i * steps[2], core2, r.F0);                              \
+            STORE_##OUT1(T, args[3] + i * steps[3], core3, r.F1);                              \
+        }                                                                                      \
+        END_LOOP;                                                                              \
+    }
+
 /* Batch loops: the core's batch functions (qn_*_n, vector code inside) over
  * pieces of the outer dimension, on qn_parallel_for's threads. An operand that
  * is a packed array of its value type (NREAL_x reals an element, PACKED_x core
@@ -149,6 +215,10 @@ typedef int qn_boolf;
 #define NREAL_ypr 3
 #define NREAL_dcm 9
 #define NREAL_mat3 9
+#define NREAL_mat3x4 12
+#define NREAL_mat4x3 12
+#define NREAL_mat4 16
+#define NREAL_mat3x3x4 36
 #define NREAL_euler 3
 #define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
@@ -597,6 +667,23 @@ BATCH_1_1(quat_to_euler, quat_to_euler_seq_n, quat, euler)
 BATCH_1_1(euler_to_quat, euler_to_quat_seq_n, euler, quat)
 LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
 
+/* Jacobians: per-element loops (no batch kernels) */
+LOOP_1_1(quat_to_ypr_jacobian, qn_quat_to_ypr_jacobian, quat, mat3x4)
+LOOP_1_1(ypr_to_quat_jacobian, qn_ypr_to_quat_jacobian, ypr, mat4x3)
+LOOP_1_1(quat_to_dcm_jacobian, qn_quat_to_dcm_jacobian, quat, mat3x3x4)
+LOOP_1_1(quat_to_rotvec_jacobian, qn_quat_to_rotvec_jacobian, quat, mat3x4)
+LOOP_1_1(rotvec_to_quat_jacobian, qn_rotvec_to_quat_jacobian, vec3, mat4x3)
+LOOP_1_1(quat_to_mrp_jacobian, qn_quat_to_mrp_jacobian, quat, mat3x4)
+LOOP_1_1(mrp_to_quat_jacobian, qn_mrp_to_quat_jacobian, vec3, mat4x3)
+LOOP_2_2(to_body_jacobian, qn_to_body_jacobian, quat, vec3, rotate_jacobians, mat3x4, wrt_q,
+         mat3, wrt_v)
+LOOP_2_2(to_ref_jacobian, qn_to_ref_jacobian, quat, vec3, rotate_jacobians, mat3x4, wrt_q, mat3,
+         wrt_v)
+LOOP_2_2(multiply_jacobian, qn_multiply_jacobian, quat, quat, multiply_jacobians, mat4, wrt_p,
+         mat4, wrt_q)
+LOOP_2_2(quat_rate_jacobian, qn_quat_rate_jacobian, quat, vec3, quat_rate_jacobians, mat4, wrt_q,
+         mat4x3, wrt_omega)
+
 /* float loop first: numpy picks the first loop the inputs cast to safely */
 #define LOOPS(NAME) {NAME##_f, NAME##_d}
 #define TYPES2 {NPY_FLOAT, NPY_FLOAT, NPY_DOUBLE, NPY_DOUBLE}
@@ -653,6 +740,18 @@ static gufunc_spec specs[] = {
     {"mrp_to_quat", LOOPS(mrp_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
     {"quat_to_gibbs", LOOPS(quat_to_gibbs), TYPES2, 1, 1, "(4)->(3)", 0},
     {"gibbs_to_quat", LOOPS(gibbs_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    /* Jacobians (issue 17, item 1): no degrees twins (see _jacobians.py) */
+    {"quat_to_ypr_jacobian", LOOPS(quat_to_ypr_jacobian), TYPES2, 1, 1, "(4)->(3,4)", 0},
+    {"ypr_to_quat_jacobian", LOOPS(ypr_to_quat_jacobian), TYPES2, 1, 1, "(3)->(4,3)", 0},
+    {"quat_to_dcm_jacobian", LOOPS(quat_to_dcm_jacobian), TYPES2, 1, 1, "(4)->(3,3,4)", 0},
+    {"quat_to_rotvec_jacobian", LOOPS(quat_to_rotvec_jacobian), TYPES2, 1, 1, "(4)->(3,4)", 0},
+    {"rotvec_to_quat_jacobian", LOOPS(rotvec_to_quat_jacobian), TYPES2, 1, 1, "(3)->(4,3)", 0},
+    {"quat_to_mrp_jacobian", LOOPS(quat_to_mrp_jacobian), TYPES2, 1, 1, "(4)->(3,4)", 0},
+    {"mrp_to_quat_jacobian", LOOPS(mrp_to_quat_jacobian), TYPES2, 1, 1, "(3)->(4,3)", 0},
+    {"to_body_jacobian", LOOPS(to_body_jacobian), TYPES4, 2, 2, "(4),(3)->(3,4),(3,3)", 0},
+    {"to_ref_jacobian", LOOPS(to_ref_jacobian), TYPES4, 2, 2, "(4),(3)->(3,4),(3,3)", 0},
+    {"multiply_jacobian", LOOPS(multiply_jacobian), TYPES4, 2, 2, "(4),(4)->(4,4),(4,4)", 0},
+    {"quat_rate_jacobian", LOOPS(quat_rate_jacobian), TYPES4, 2, 2, "(4),(3)->(4,4),(4,3)", 0},
 };
 
 /* Made once per Euler sequence; the module attribute of each name is a dict
