@@ -362,6 +362,7 @@ bench: venv
 # Regenerate the committed mpmath reference data (not needed to run the tests).
 reference: venv
 	$(PY) tests/reference/generate.py
+	$(PY) tests/reference/generate_jacobians.py
 
 clean:
 	rm -rf build $(VENV)
