@@ -363,6 +363,7 @@ bench: venv
 reference: venv
 	$(PY) tests/reference/generate.py
 	$(PY) tests/reference/generate_so3.py
+	$(PY) tests/reference/generate_jacobians.py
 
 clean:
 	rm -rf build $(VENV)

@@ -24,6 +24,10 @@ typedef char qn_value_types_are_packed
              QN_PACKED(qn_ypr, double, 3) && QN_PACKED(qn_yprf, float, 3) &&
              QN_PACKED(qn_dcm, double, 9) && QN_PACKED(qn_dcmf, float, 9) &&
              QN_PACKED(qn_mat3, double, 9) && QN_PACKED(qn_mat3f, float, 9) &&
+             QN_PACKED(qn_mat3x4, double, 12) && QN_PACKED(qn_mat3x4f, float, 12) &&
+             QN_PACKED(qn_mat4x3, double, 12) && QN_PACKED(qn_mat4x3f, float, 12) &&
+             QN_PACKED(qn_mat4, double, 16) && QN_PACKED(qn_mat4f, float, 16) &&
+             QN_PACKED(qn_mat3x3x4, double, 36) && QN_PACKED(qn_mat3x3x4f, float, 36) &&
              QN_PACKED(qn_euler, double, 3) && QN_PACKED(qn_eulerf, float, 3)
          ? 1
          : -1];
@@ -47,6 +51,7 @@ typedef char qn_value_types_are_packed
 #include "kinematics.h"
 #include "so3.h"
 #include "uncertainty.h"
+#include "jacobians.h"
 #include "batch.h"
 #undef QN_REAL
 #undef QN_IS_FLOAT
@@ -75,4 +80,5 @@ typedef char qn_value_types_are_packed
 #include "kinematics.h"
 #include "so3.h"
 #include "uncertainty.h"
+#include "jacobians.h"
 #include "batch.h"

@@ -35,6 +35,7 @@ static long random_inputs = 1000000;
 #include "test_attitude_impl.h"
 #include "test_scalar_batch.h"
 #include "test_so3.h"
+#include "test_jacobians.h"
 #undef QN_REAL
 #undef QN_S
 #undef QN_M
@@ -57,6 +58,7 @@ static long random_inputs = 1000000;
 #include "test_attitude_impl.h"
 #include "test_scalar_batch.h"
 #include "test_so3.h"
+#include "test_jacobians.h"
 
 /* ---- reference data: "label in... out..." per line, '#' comments ---- */
 
@@ -421,6 +423,8 @@ int main(int argc, char **argv)
     test_coning();
     test_so3(argc > 1 ? argv[1] : NULL);
     test_so3f(argc > 1 ? argv[1] : NULL);
+    test_jacobians();
+    test_jacobiansf();
     test_scalar_batch(argc > 1 ? argv[1] : NULL);
     test_scalar_batchf(argc > 1 ? argv[1] : NULL);
     test_scalar_batch_vectors(argc > 1 ? argv[1] : NULL);
