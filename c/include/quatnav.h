@@ -248,6 +248,28 @@ float qn_angle_betweenf(qn_quatf p, qn_quatf q);
 qn_quat qn_slerp(qn_quat p, qn_quat q, double t);
 qn_quatf qn_slerpf(qn_quatf p, qn_quatf q, float t);
 
+/* The rotation by t times the angle of q about the same axis, on the shorter arc:
+ *   qn_power(q, t) == qn_slerp(identity, q, t)  (bit for bit where q.w != 0),
+ * and at 180 degrees (q.w == 0) the same for the canonical sign of q (first non-zero
+ * component positive), so that q and -q always give the same result. Hence
+ * qn_power(q, 0) is exactly the identity, qn_power(q, 1) == qn_normalize_canonical(q),
+ * qn_power(q, -1) its conjugate, qn_multiply(qn_power(q, s), qn_power(q, t)) ==
+ * qn_power(q, s + t) (to rounding). Full relative precision for tiny angles; NaN for
+ * an invalid q or a non-finite t. */
+qn_quat qn_power(qn_quat q, double t);
+qn_quatf qn_powerf(qn_quatf q, float t);
+
+/* The smallest rotation taking the direction of v_ref to that of v_body, defined by
+ *   qn_to_body(q, a/|a|) == b/|b| and qn_angle_between(identity, q) == angle(a, b),
+ * canonical as qn_normalize_canonical (a = v_ref, b = v_body; only the directions
+ * matter). At exactly 180 degrees the axis is +-unit(a x e_k), e_k the unit vector of
+ * the axis of a's smallest |component| (the first of equal ones), with the sign that
+ * makes its first non-zero component positive: for a = [0, 0, 1] it is [0, 1, 0]. Full
+ * precision for nearly parallel and nearly antiparallel vectors; NaN for a zero or
+ * non-finite vector. */
+qn_quat qn_rotation_between(qn_vec3 v_ref, qn_vec3 v_body);
+qn_quatf qn_rotation_betweenf(qn_vec3f v_ref, qn_vec3f v_body);
+
 /* Weighted quaternion average (Markley et al. 2007): the attitude minimizing
  * sum w_i |A(q) - A(q_i)|_F^2, independent of the sign of each q_i. Accumulate
  * with qn_mean_add (weights >= 0), then read qn_mean_result: unit, w >= 0; NaN
@@ -264,10 +286,25 @@ qn_quatf qn_mean_resultf(const qn_mean_accf *acc);
 /* Wahba's problem (Davenport's q-method): the attitude q for which
  * qn_to_body(q, v_ref_i) best matches v_body_i, minimizing
  * sum w_i |b_i - A(q) r_i|^2 over the unit directions r_i, b_i (e.g. gravity and
- * the magnetic field, from accelerometer and magnetometer). Needs two pairs
- * that are not parallel; otherwise, or for invalid input, NaN. */
-typedef struct { double b[3][3]; int invalid; } qn_align_acc;
-typedef struct { float b[3][3]; int invalid; } qn_align_accf;
+ * the magnetic field, from accelerometer and magnetometer); unit, w >= 0.
+ * Where that leaves the rotation about one direction free (a single pair, or all
+ * pairs along one line in each frame), the smallest of those rotations,
+ * qn_rotation_between(r, b) of the line's directions. One weight may be +inf
+ * (scipy's Rotation.align_vectors): that primary pair is matched exactly,
+ * qn_to_body(q, r_p) parallel to b_p, and the rotation about b_p minimizes the
+ * sum over the others (the smallest rotation when they leave it free). NaN for
+ * invalid input (a zero or non-finite vector, a negative or NaN weight, more than
+ * one infinite weight) and when the fit is not unique otherwise (e.g. all weights 0). */
+typedef struct {
+    double b[3][3], weight; /* sum of w b r^T and of w over the pairs of finite weight */
+    qn_vec3 primary_ref, primary_body; /* the pair of infinite weight */
+    int primaries, invalid;
+} qn_align_acc;
+typedef struct {
+    float b[3][3], weight; /* sum of w b r^T and of w over the pairs of finite weight */
+    qn_vec3f primary_ref, primary_body; /* the pair of infinite weight */
+    int primaries, invalid;
+} qn_align_accf;
 void qn_align_init(qn_align_acc *acc);
 void qn_align_initf(qn_align_accf *acc);
 void qn_align_add(qn_align_acc *acc, qn_vec3 v_ref, qn_vec3 v_body, double weight);

@@ -40,9 +40,9 @@ QN_QUAT QN_S(qn_normalize)(QN_QUAT q)
     return q;
 }
 
-QN_QUAT QN_S(qn_normalize_canonical)(QN_QUAT q)
+/* q or -q: w > 0, or at w == 0 the first non-zero component positive (exact) */
+static QN_QUAT QN_S(canonical_sign)(QN_QUAT q)
 {
-    q = QN_S(qn_normalize)(q);
     if (q.w < 0 || (q.w == 0 && (q.x < 0 || (q.x == 0 && (q.y < 0 || (q.y == 0 && q.z < 0)))))) {
         q.x = -q.x;
         q.y = -q.y;
@@ -55,6 +55,11 @@ QN_QUAT QN_S(qn_normalize_canonical)(QN_QUAT q)
     q.z += 0;
     q.w += 0;
     return q;
+}
+
+QN_QUAT QN_S(qn_normalize_canonical)(QN_QUAT q)
+{
+    return QN_S(canonical_sign)(QN_S(qn_normalize)(q));
 }
 
 /* v rotated by the rotation matrix of q/|q| (to_ref) or its transpose (to_body),
@@ -181,6 +186,75 @@ QN_QUAT QN_S(qn_slerp)(QN_QUAT p, QN_QUAT q, QN_REAL t)
     return r;
 }
 
+QN_QUAT QN_S(qn_power)(QN_QUAT q, QN_REAL t)
+{
+    static const QN_QUAT identity = {0, 0, 0, 1};
+    /* slerp from the identity is the rotation by t times the angle about the same axis,
+     * on the shorter arc; the canonical sign changes nothing where w != 0 (slerp takes
+     * the side w > 0 itself) and gives q and -q one axis at 180 degrees */
+    return QN_S(qn_slerp)(identity, QN_S(canonical_sign)(q), t);
+}
+
+/* a b - c d within 2 ulp: Kahan's algorithm with fma (Jeannerod, Louvet, Muller 2013,
+ * "Further analysis of Kahan's algorithm for the accurate computation of 2x2
+ * determinants", Math. Comp. 82(284)), so that the cross product of nearly parallel or
+ * antiparallel vectors keeps its digits */
+static QN_REAL QN_S(diff_of_products)(QN_REAL a, QN_REAL b, QN_REAL c, QN_REAL d)
+{
+    QN_REAL cd = c * d;
+    QN_REAL err = QN_M(fma)(-c, d, cd); /* exactly cd - c d */
+    return QN_M(fma)(a, b, -cd) + err;
+}
+
+/*
+ * The smallest rotation taking direction v_ref to direction v_body. Its active rotation
+ * takes b to a (to_body applies the transpose), so q = [b x a, |a||b| + a.b] up to its
+ * norm (the half-way quaternion). Near 180 degrees the scalar part is taken as
+ * |b x a|^2 / (|a||b| - a.b), the same number without the cancellation; the cross
+ * product is exact to rounding (diff_of_products), so both ends keep full precision.
+ */
+QN_QUAT QN_S(qn_rotation_between)(QN_VEC3 v_ref, QN_VEC3 v_body)
+{
+    QN_REAL a[3] = {v_ref.x, v_ref.y, v_ref.z}, b[3] = {v_body.x, v_body.y, v_body.z};
+    QN_REAL c[4], na2, nb2, nc2, nab, dot;
+    QN_QUAT q;
+    int ea, eb, ec, k;
+    na2 = QN_S(scale_norm2)(a, 3, &ea);
+    nb2 = QN_S(scale_norm2)(b, 3, &eb);
+    if (na2 == 0 || nb2 == 0)
+        return QN_S(nan_quat);
+    c[0] = QN_S(diff_of_products)(b[1], a[2], b[2], a[1]);
+    c[1] = QN_S(diff_of_products)(b[2], a[0], b[0], a[2]);
+    c[2] = QN_S(diff_of_products)(b[0], a[1], b[1], a[0]);
+    nab = QN_M(sqrt)(na2 * nb2);
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    if (dot >= 0) {
+        c[3] = nab + dot;
+    } else {
+        /* c scaled by 2^-ec (exact), the scalar part with it: |c|^2 may underflow */
+        nc2 = QN_S(scale_norm2)(c, 3, &ec);
+        if (nc2 == 0) {
+            /* 180 degrees: about v_ref x e_k, k the axis of v_ref's smallest component
+             * (the first of equal ones), perpendicular to both directions */
+            k = QN_M(fabs)(a[1]) < QN_M(fabs)(a[0]) ? 1 : 0;
+            k = QN_M(fabs)(a[2]) < QN_M(fabs)(a[k]) ? 2 : k;
+            c[k] = 0;
+            c[(k + 1) % 3] = a[(k + 2) % 3];
+            c[(k + 2) % 3] = -a[(k + 1) % 3];
+            c[3] = 0;
+        } else {
+            c[3] = QN_M(ldexp)(nc2 / (nab - dot), ec);
+        }
+    }
+    q.x = c[0];
+    q.y = c[1];
+    q.z = c[2];
+    q.w = c[3];
+    /* w >= 0 already; canonical also makes the 180-degree result depend on the line of
+     * v_ref alone (v_ref and -v_ref give one axis), as align's rank-one case needs */
+    return QN_S(qn_normalize_canonical)(q);
+}
+
 void QN_S(qn_mean_init)(QN_S(qn_mean_acc) * acc)
 {
     int i, j;
@@ -229,6 +303,10 @@ void QN_S(qn_align_init)(QN_S(qn_align_acc) * acc)
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             acc->b[i][j] = 0;
+    acc->primary_ref.x = acc->primary_ref.y = acc->primary_ref.z = 0;
+    acc->primary_body = acc->primary_ref;
+    acc->primaries = 0;
+    acc->weight = 0;
     acc->invalid = 0;
 }
 
@@ -238,8 +316,14 @@ void QN_S(qn_align_add)(QN_S(qn_align_acc) * acc, QN_VEC3 v_ref, QN_VEC3 v_body,
     int i, j, e;
     QN_REAL nr = QN_S(scale_norm2)(r, 3, &e), nb = QN_S(scale_norm2)(b, 3, &e);
     QN_REAL k;
-    if (nr == 0 || nb == 0 || !(weight >= 0 && weight <= QN_REAL_MAX)) {
+    if (nr == 0 || nb == 0 || !(weight >= 0)) {
         acc->invalid = 1;
+        return;
+    }
+    if (weight > QN_REAL_MAX) { /* +inf: the primary pair, kept as given */
+        acc->primary_ref = v_ref;
+        acc->primary_body = v_body;
+        acc->primaries++;
         return;
     }
     /* unit directions: only the directions of the pairs matter */
@@ -247,16 +331,90 @@ void QN_S(qn_align_add)(QN_S(qn_align_acc) * acc, QN_VEC3 v_ref, QN_VEC3 v_body,
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             acc->b[i][j] += k * b[i] * r[j];
+    acc->weight += weight;
+}
+
+/* The attitude with to_body(q, r_p) parallel to b_p that maximizes tr(A(q) B^T): the
+ * smallest rotation q0 taking r_p to b_p, then the rotation by phi about b_p in body
+ * axes, A(q) = A(phi) A(q0). With r' = A(q0) r, M = B A(q0)^T = sum w b r'^T and n the
+ * unit b_p, tr(A(phi) M^T) = const + (tr M - n.M n) cos(phi) + n.z sin(phi), z the
+ * vector of M's antisymmetric part as in Davenport's K (the "align-constrain" solution
+ * of scipy's Rotation.align_vectors for an infinite weight). */
+static QN_QUAT QN_S(align_primary)(QN_REAL B[3][3], QN_REAL weight, QN_VEC3 r_p, QN_VEC3 b_p)
+{
+    QN_QUAT q0 = QN_S(qn_rotation_between)(r_p, b_p), r;
+    QN_DCM C0 = QN_S(qn_quat_to_dcm)(q0);
+    QN_REAL M[3][3], n[3] = {b_p.x, b_p.y, b_p.z}, v[4], z[3], Mn[3], cosine, sine, k;
+    int i, j, l, e;
+    k = 1 / QN_M(sqrt)(QN_S(scale_norm2)(n, 3, &e));
+    for (i = 0; i < 3; i++)
+        n[i] *= k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            M[i][j] = 0;
+            for (l = 0; l < 3; l++)
+                M[i][j] += B[i][l] * C0.m[j][l];
+        }
+    z[0] = M[1][2] - M[2][1];
+    z[1] = M[2][0] - M[0][2];
+    z[2] = M[0][1] - M[1][0];
+    for (i = 0; i < 3; i++)
+        Mn[i] = M[i][0] * n[0] + M[i][1] * n[1] + M[i][2] * n[2];
+    cosine = M[0][0] + M[1][1] + M[2][2] - (n[0] * Mn[0] + n[1] * Mn[1] + n[2] * Mn[2]);
+    sine = n[0] * z[0] + n[1] * z[1] + n[2] * z[2];
+    /* the others leave the angle free (none, all along b_p, or cancelling) to working
+     * precision of their weights: the smallest rotation */
+    if (!(QN_M(hypot)(cosine, sine) > 64 * QN_EPSILON * weight))
+        return q0;
+    r = QN_S(qn_multiply)(QN_S(qn_axis_angle_to_quat)(b_p, QN_S(qn_atan2)(sine, cosine)), q0);
+    v[0] = r.x, v[1] = r.y, v[2] = r.z, v[3] = r.w;
+    return QN_S(unit_positive)(v);
+}
+
+/* B = s u v^T (one pair, or all pairs along one line in each frame): the fit fixes only
+ * A(q) v = u, and the result is the smallest such rotation. With B scaled by its
+ * largest entry B_pq, E = B / B_pq is the product of its column q and its row p
+ * when B has rank one (to 1024 epsilon in every 2x2 minor); otherwise, or when the
+ * pairs cancel (B_pq within 1024 epsilon of the sum of the weights), NaN. */
+static QN_QUAT QN_S(align_rank_one)(QN_REAL B[3][3], QN_REAL weight)
+{
+    QN_REAL E[3][3], m = 0;
+    QN_VEC3 row, col;
+    int i, j, p = 0, q = 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            if (QN_M(fabs)(B[i][j]) > m)
+                m = QN_M(fabs)(B[i][j]), p = i, q = j;
+    if (!(m > 1024 * QN_EPSILON * weight && m <= QN_REAL_MAX))
+        return QN_S(nan_quat);
+    m = B[p][q];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            E[i][j] = B[i][j] / m;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            if (!(QN_M(fabs)(E[i][j] - E[i][q] * E[p][j]) <= 1024 * QN_EPSILON))
+                return QN_S(nan_quat);
+    /* B = |m| col row^T for the row of B_p over |m| */
+    row.x = B[p][0] / QN_M(fabs)(m), row.y = B[p][1] / QN_M(fabs)(m), row.z = B[p][2] / QN_M(fabs)(m);
+    col.x = E[0][q], col.y = E[1][q], col.z = E[2][q];
+    return QN_S(qn_rotation_between)(row, col);
 }
 
 QN_QUAT QN_S(qn_align_result)(const QN_S(qn_align_acc) * acc)
 {
     QN_REAL B[3][3];
+    QN_QUAT q;
     int i, j;
-    if (acc->invalid)
+    if (acc->invalid || acc->primaries > 1)
         return QN_S(nan_quat);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             B[i][j] = acc->b[i][j];
-    return QN_S(davenport)(B);
+    if (acc->primaries == 1)
+        return QN_S(align_primary)(B, acc->weight, acc->primary_ref, acc->primary_body);
+    q = QN_S(davenport)(B);
+    /* a top eigenvalue that is not simple: unique only as the smallest rotation of B's
+     * one direction pair */
+    return isnan(q.w) ? QN_S(align_rank_one)(B, acc->weight) : q;
 }

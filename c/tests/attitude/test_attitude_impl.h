@@ -313,7 +313,9 @@ static void QN_S(test_operations)(void)
         CHECK(QN_S(quat_dist)(QN_S(qn_align_result)(&al), q) <= 64 * TOL, "align recovers q");
         QN_S(qn_align_init)(&al);
         QN_S(qn_align_add)(&al, g, QN_S(qn_to_body)(q, g), 1);
-        CHECK(QN_S(all_nan_quat)(QN_S(qn_align_result)(&al)), "align with one pair is NaN");
+        CHECK(QN_S(quat_dist)(QN_S(qn_align_result)(&al),
+                              QN_S(qn_rotation_between)(g, QN_S(qn_to_body)(q, g))) <= 4 * TOL,
+              "align with one pair is the smallest rotation");
     }
 
     /* kinematics */
