@@ -757,19 +757,21 @@ def test_align_batch(random_quats: Callable) -> None:
 
 
 @pytest.mark.parametrize(
-    ("v_ref", "v_body"),
+    ("v_ref", "v_body", "weights"),
     [
-        ([[0, 0, 1.0]], [[0, 1.0, 0]]),
-        ([[0, 0, 1.0], [0, 0, 2.0]], [[0, 1.0, 0], [0, 3.0, 0]]),
-        ([[1.0, 2, 3], [-2.0, -4, -6]], [[3.0, 2, 1], [-3.0, -2, -1]]),
-        ([[0, 0, 1.0], [1.0, 0, 0]], [[0, 1.0, 0], [np.nan, 0, 0]]),
+        ([[0, 0, 1.0], [0, 0, -1.0]], [[0, 1.0, 0], [0, 1.0, 0]], None),
+        ([[0, 0, 1.0], [1.0, 0, 0]], [[0, 1.0, 0], [1.0, 0, 0]], [0.0, 0.0]),
+        ([[0, 0, 1.0], [1.0, 0, 0]], [[0, 1.0, 0], [np.nan, 0, 0]], None),
+        ([[0, 0, 1.0], [1.0, 0, 0]], [[0, 1.0, 0], [1.0, 0, 0]], [np.inf, np.inf]),
+        ([[0, 0, 1.0], [1.0, 0, 0]], [[0, 1.0, 0], [1.0, 0, 0]], [1.0, -1.0]),
     ],
-    ids=["one pair", "parallel pairs", "antiparallel pairs", "NaN vector"],
+    ids=["pairs that cancel", "zero weights", "NaN vector", "two infinite weights", "negative"],
 )
-def test_align_underdetermined_is_nan(v_ref: list, v_body: list) -> None:
+def test_align_undetermined_or_invalid_is_nan(v_ref: list, v_body: list, weights: list) -> None:
+    """One pair and parallel pairs have an answer (tests/test_align_power.py); these not."""
     with warnings.catch_warnings(), np.errstate(all="warn"):
         warnings.simplefilter("error")
-        got = qn.align(np.array(v_ref), np.array(v_body))
+        got = qn.align(np.array(v_ref), np.array(v_body), weights)
     assert got.shape == (4,) and np.all(np.isnan(got))
 
 

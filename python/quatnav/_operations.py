@@ -21,8 +21,10 @@ __all__ = [
     "mean",
     "multiply",
     "normalize",
+    "power",
     "quat_to_rotvec",
     "random",
+    "rotation_between",
     "rotvec_to_quat",
     "slerp",
     "to_body",
@@ -327,6 +329,97 @@ def slerp(p: ArrayLike, q: ArrayLike, t: ArrayLike, out: Array | None = None) ->
     return _ext.slerp(p, q, t, out=out)
 
 
+@gufunc(_ext.power)
+def power(q: ArrayLike, t: ArrayLike, out: Array | None = None) -> Array:
+    """Fractional rotation: the rotation by ``t`` times the angle of ``q``, about its axis.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternion in scalar-last order (x, y, z, w); treated as ``q/|q|``, either sign.
+    t : array_like, shape (...)
+        The fraction of the angle, any finite real (negative: the other way), broadcast
+        against ``q``.
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        ``slerp(identity, normalize(q, canonical=True), t)``: the rotation by
+        ``t * angle`` about the axis of ``q``, on the shorter arc (the angle of ``q``
+        taken in [0, pi], so ``q`` and ``-q`` give the same result; at 180 degrees the
+        axis of the canonical sign, first non-zero component positive). The identity at
+        ``t = 0``, ``normalize(q, canonical=True)`` at ``t = 1``, ``conjugate`` of it at
+        ``t = -1`` (to rounding), and ``multiply(power(q, s), power(q, t)) ==
+        power(q, s + t)``. Full relative precision for tiny angles. NaN for an invalid
+        ``q`` or a non-finite ``t``.
+
+    Examples
+    --------
+    Half of a 90-degree yaw, and the half composed with itself:
+
+    >>> import quatnav as qn
+    >>> q = qn.ypr_to_quat([90, 0, 0], degrees=True)
+    >>> half = qn.power(q, 0.5)
+    >>> qn.quat_to_ypr(half, degrees=True).round(9)
+    array([45.,  0.,  0.])
+    >>> qn.angle_between(qn.multiply(half, half), q) < 1e-15
+    np.True_
+    """
+    return _ext.power(q, t, out=out)
+
+
+@gufunc(_ext.rotation_between)
+def rotation_between(v_ref: ArrayLike, v_body: ArrayLike, out: Array | None = None) -> Array:
+    """The smallest rotation that takes one direction to another.
+
+    Parameters
+    ----------
+    v_ref : array_like, shape (..., 3)
+        A direction in reference-frame (NED) axes; any finite non-zero length.
+    v_body : array_like, shape (..., 3)
+        The direction it is to have in body axes; any finite non-zero length.
+    out : ndarray, shape (..., 4), optional
+        Where to write the result.
+
+    Returns
+    -------
+    q : ndarray, shape (..., 4)
+        The attitude of smallest angle with ``to_body(q, v_ref / |v_ref|) ==
+        v_body / |v_body|``, so that ``angle_between(identity, q)`` is the angle between
+        the two vectors; its axis is perpendicular to both. Unit and canonical as
+        ``normalize(q, canonical=True)`` (``q3 >= 0``). NaN for a zero or non-finite
+        vector.
+
+    Notes
+    -----
+    At exactly 180 degrees every axis perpendicular to ``v_ref`` is as short; the one
+    taken is ``v_ref × e_k``, ``e_k`` the unit vector of the axis of the smallest
+    ``|v_ref[k]|`` (the first of equal ones), normalized and with its first non-zero
+    component positive: for ``v_ref = [0, 0, 1]`` (down) the axis is ``[0, 1, 0]``.
+
+    The quaternion is ``[b × a, |a||b| + a·b]`` normalized (``a = v_ref``,
+    ``b = v_body``), with the cross product computed exactly to rounding (Kahan's
+    ``ab - cd`` with fma) and, beyond 90 degrees, the scalar part as
+    ``|b × a|² / (|a||b| - a·b)``: full precision for nearly parallel and nearly
+    antiparallel vectors alike.
+
+    Examples
+    --------
+    Gravity straight down in the reference frame, measured along the body's x axis (the
+    nose points down):
+
+    >>> import quatnav as qn
+    >>> q = qn.rotation_between([0, 0, 9.81], [9.81, 0, 0])
+    >>> qn.quat_to_ypr(q, degrees=True).round(9) + 0.0
+    array([  0., -90.,   0.])
+    >>> qn.to_body(q, [0, 0, 1]).round(15) + 0.0
+    array([1., 0., 0.])
+    """
+    return _ext.rotation_between(v_ref, v_body, out=out)
+
+
 def _weights(weights: ArrayLike | None, like: np.ndarray) -> Array:
     """Weights for the samples of ``like`` (shape (..., n, core)) as an array of shape
     (..., n), in the precision of ``like`` so that float32 stays float32."""
@@ -411,7 +504,9 @@ def align(
         is ``-g``, so pass its negative, or pass ``[0, 0, -9.81]`` as reference;
         magnetometer).
     weights : array_like, shape (..., n), optional
-        Non-negative weight per pair. Default: equal.
+        Non-negative weight per pair. Default: equal. At most one may be ``inf``: that
+        primary pair is matched exactly, the others as well as that allows (as scipy's
+        ``Rotation.align_vectors``).
     out : ndarray, shape (..., 4), optional
         Where to write the result.
 
@@ -420,12 +515,22 @@ def align(
     q : ndarray, shape (..., 4)
         Unit quaternion (``q3 >= 0``) minimizing ``Σ w |b̂ - quat_to_dcm(q) r̂|²`` over
         the unit directions (only directions matter), so that
-        ``to_body(q, v_ref) ≈ v_body``. NaN unless two pairs are not parallel.
+        ``to_body(q, v_ref) ≈ v_body``. Where that leaves the rotation about one
+        direction free (a single pair, or all pairs along one line in each frame), the
+        smallest of those rotations, `rotation_between` of the line's directions. With
+        an infinite weight, ``to_body(q, r_p)`` is parallel to ``b_p`` for the primary
+        pair and the rotation about ``b_p`` minimizes the sum over the others (the
+        smallest rotation when they leave it free). NaN for an invalid vector or weight
+        (negative, NaN, or a second ``inf``) and where the fit is not unique otherwise
+        (e.g. all weights zero).
 
     Notes
     -----
     Davenport's q-method: the eigenvector of the K matrix of ``B = Σ w b̂ r̂ᵀ`` for its
-    largest eigenvalue.
+    largest eigenvalue. With an infinite weight, the smallest rotation taking the
+    primary reference direction to its body direction, then the rotation about the
+    body direction that maximizes ``tr(quat_to_dcm(q) Bᵀ)`` of the others, in closed
+    form (the align-constrain solution scipy uses).
 
     Examples
     --------
@@ -436,6 +541,15 @@ def align(
     >>> q = qn.align(ref, qn.to_body(truth, ref))
     >>> qn.quat_to_ypr(q, degrees=True).round(9)
     array([40., -5.,  3.])
+
+    With a disturbed magnetometer, gravity as the primary pair keeps pitch and roll
+    exact and lets the magnetometer set only the heading (equal weights tilt them too):
+
+    >>> measured = qn.to_body(truth, ref) + [[0, 0, 0], [0, 0.02, 0]]
+    >>> qn.quat_to_ypr(qn.align(ref, measured, [np.inf, 1]), degrees=True).round(6)
+    array([35.178819, -5.      ,  3.      ])
+    >>> qn.quat_to_ypr(qn.align(ref, measured), degrees=True).round(6)
+    array([35.150587, -4.460326,  3.342362])
     """
     r, b = np.broadcast_arrays(np.asarray(v_ref), np.asarray(v_body))
     return _ext.align(r, b, _weights(weights, r), out=out)

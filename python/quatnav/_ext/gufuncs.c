@@ -580,6 +580,9 @@ BATCH_1_1(quat_to_mrp, qn_quat_to_mrp_n, quat, vec3)
 BATCH_1_1(mrp_to_quat, qn_mrp_to_quat_n, vec3, quat)
 BATCH_1_1(quat_to_gibbs, qn_quat_to_gibbs_n, quat, vec3)
 BATCH_1_1(gibbs_to_quat, qn_gibbs_to_quat_n, vec3, quat)
+/* the smallest rotation between two directions, and fractional rotation */
+LOOP_2_1(rotation_between, qn_rotation_between, vec3, vec3, quat)
+LOOP_2_1(power, qn_power, quat, real, quat)
 
 /* The Euler-sequence functions: one gufunc per sequence, made by the same loop
  * macros. The sequence is the loop's data pointer (numpy's per-loop static
@@ -653,6 +656,9 @@ static gufunc_spec specs[] = {
     {"mrp_to_quat", LOOPS(mrp_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
     {"quat_to_gibbs", LOOPS(quat_to_gibbs), TYPES2, 1, 1, "(4)->(3)", 0},
     {"gibbs_to_quat", LOOPS(gibbs_to_quat), TYPES2, 1, 1, "(3)->(4)", 0},
+    /* the smallest rotation between two directions, and fractional rotation */
+    {"rotation_between", LOOPS(rotation_between), TYPES3, 2, 1, "(3),(3)->(4)", 0},
+    {"power", LOOPS(power), TYPES3, 2, 1, "(4),()->(4)", 0},
 };
 
 /* Made once per Euler sequence; the module attribute of each name is a dict
