@@ -70,6 +70,7 @@ SPECS = {
     "quat_to_rotvec": Spec(qn.quat_to_rotvec, ("quat",), ((3,),)),
     "angle_between": Spec(qn.angle_between, ("quat", "quat"), ((),)),
     "slerp": Spec(qn.slerp, ("quat", "quat", "scalar"), ((4,),)),
+    "power": Spec(qn.power, ("quat", "scalar"), ((4,),)),
 }
 # the functions whose every input kind has invalid values in BAD (a zero vector, for
 # one, is a valid input of to_body)
