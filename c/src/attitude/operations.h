@@ -209,7 +209,7 @@ static QN_REAL QN_S(diff_of_products)(QN_REAL a, QN_REAL b, QN_REAL c, QN_REAL d
 /*
  * The smallest rotation taking direction v_ref to direction v_body. Its active rotation
  * takes b to a (to_body applies the transpose), so q = [b x a, |a||b| + a.b] up to its
- * norm (the half-way quaternion). Near 180 degrees the scalar part is taken as
+ * norm (the half-way quaternion). Beyond 90 degrees the scalar part is taken as
  * |b x a|^2 / (|a||b| - a.b), the same number without the cancellation; the cross
  * product is exact to rounding (diff_of_products), so both ends keep full precision.
  */
