@@ -364,6 +364,7 @@ reference: venv
 	$(PY) tests/reference/generate.py
 	$(PY) tests/reference/generate_so3.py
 	$(PY) tests/reference/generate_jacobians.py
+	$(PY) tests/reference/generate_align.py
 
 clean:
 	rm -rf build $(VENV)

@@ -15,6 +15,7 @@
 #define QN_VEC3 QN_S(qn_vec3)
 #define QN_YPR QN_S(qn_ypr)
 #define QN_DCM QN_S(qn_dcm)
+#define QN_MAT3 QN_S(qn_mat3)
 #define QN_AXIS_ANGLE QN_S(qn_axis_angle)
 #define QN_EULER QN_S(qn_euler)
 #define QN_C(x) ((QN_REAL)(x))
@@ -60,6 +61,16 @@ static QN_DCM QN_S(nan_dcm)(void)
         for (j = 0; j < 3; j++)
             C.m[i][j] = NAN;
     return C;
+}
+
+static QN_MAT3 QN_S(nan_mat3)(void)
+{
+    QN_MAT3 J;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            J.m[i][j] = NAN;
+    return J;
 }
 
 /* The squared norm of v[0..n-1] * 2^-*e. When the squares would overflow, or

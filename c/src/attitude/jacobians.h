@@ -5,7 +5,6 @@
  * functions it differentiates, which it calls for their values). Not a public header.
  */
 
-#define QN_MAT3 QN_S(qn_mat3)
 #define QN_MAT34 QN_S(qn_mat3x4)
 #define QN_MAT43 QN_S(qn_mat4x3)
 #define QN_MAT4 QN_S(qn_mat4)

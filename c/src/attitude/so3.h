@@ -14,18 +14,6 @@
  * and the left ones are the right ones at -phi (a changes sign).
  */
 
-#define QN_MAT3 QN_S(qn_mat3)
-
-static QN_MAT3 QN_S(so3_nan)(void)
-{
-    QN_MAT3 J;
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            J.m[i][j] = NAN;
-    return J;
-}
-
 /* I + a [u x] + b (u u^T - I) */
 static QN_MAT3 QN_S(so3_combine)(const QN_REAL u[3], QN_REAL a, QN_REAL b)
 {
@@ -66,7 +54,7 @@ static QN_MAT3 QN_S(so3_jacobian)(QN_VEC3 phi, QN_REAL sign)
 {
     QN_REAL u[3], t = QN_S(so3_angle_axis)(phi, u), s, c, sinc_half, t2, b;
     if (isnan(t))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     if (t == 0)
         return QN_S(so3_combine)(u, 0, 0);
     QN_S(qn_sincos)(t / 2, &s, &c);
@@ -90,7 +78,7 @@ static QN_MAT3 QN_S(so3_jacobian_inverse)(QN_VEC3 phi, QN_REAL sign)
 {
     QN_REAL u[3], t = QN_S(so3_angle_axis)(phi, u), s, c, b;
     if (isnan(t))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     if (t < QN_SO3_SERIES) {
         /* 1 - x cot x at x = t/2 is sum_n |B_2n| / (2n)! t^(2n) (Bernoulli numbers B_2n),
          * the coefficients of the series of cot */

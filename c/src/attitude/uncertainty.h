@@ -28,7 +28,7 @@ QN_MAT3 QN_S(qn_ypr_error_jacobian)(QN_YPR ypr)
     QN_MAT3 M;
     QN_REAL sp, cp, sr, cr;
     if (!(isfinite(ypr.yaw) && isfinite(ypr.pitch) && isfinite(ypr.roll)))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     QN_S(qn_sincos)(ypr.pitch, &sp, &cp);
     QN_S(qn_sincos)(ypr.roll, &sr, &cr);
     M.m[0][0] = -sp, M.m[0][1] = 0, M.m[0][2] = 1;
@@ -43,7 +43,7 @@ static QN_MAT3 QN_S(congruence)(const QN_MAT3 *M, const QN_MAT3 *S)
     QN_MAT3 A, P;
     int i, j, k;
     if (!QN_S(mat3_finite)(M) || !QN_S(mat3_finite)(S))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             A.m[i][j] = M->m[i][0] * S->m[0][j] + M->m[i][1] * S->m[1][j] +
@@ -69,7 +69,7 @@ QN_MAT3 QN_S(qn_ypr_std_to_error_cov)(QN_YPR ypr, QN_YPR std_ypr)
     QN_MAT3 cov;
     int i, j;
     if (!(std_ypr.yaw >= 0 && std_ypr.pitch >= 0 && std_ypr.roll >= 0))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             cov.m[i][j] = 0;
@@ -87,7 +87,7 @@ QN_MAT3 QN_S(qn_error_cov_to_ypr_cov)(QN_YPR ypr, QN_MAT3 cov_error)
     QN_REAL sp, cp, sr, cr, tp;
     if (!(QN_M(fabs)(ypr.pitch) < QN_C(QN_PI_LITERAL / 2) && isfinite(ypr.yaw) &&
           isfinite(ypr.roll)))
-        return QN_S(so3_nan)();
+        return QN_S(nan_mat3)();
     QN_S(qn_sincos)(ypr.pitch, &sp, &cp);
     QN_S(qn_sincos)(ypr.roll, &sr, &cr);
     tp = sp / cp;

@@ -33,6 +33,7 @@ static long random_inputs = 1000000;
 #define FD_H 1e-6
 #define FD_TOL 1e-8
 #include "test_attitude_impl.h"
+#include "test_align.h"
 #include "test_scalar_batch.h"
 #include "test_so3.h"
 #include "test_jacobians.h"
@@ -56,6 +57,7 @@ static long random_inputs = 1000000;
 #define FD_H 1e-2
 #define FD_TOL 1e-2
 #include "test_attitude_impl.h"
+#include "test_align.h"
 #include "test_scalar_batch.h"
 #include "test_so3.h"
 #include "test_jacobians.h"
@@ -420,6 +422,8 @@ int main(int argc, char **argv)
     }
     test_all();
     test_allf();
+    test_align();
+    test_alignf();
     test_coning();
     test_so3(argc > 1 ? argv[1] : NULL);
     test_so3f(argc > 1 ? argv[1] : NULL);

@@ -86,11 +86,8 @@ typedef int qn_boolf;
                    {DCM_AT(T, p, st, 2, 0), DCM_AT(T, p, st, 2, 1), DCM_AT(T, p, st, 2, 2)}}})
 #define STORE_mat3 STORE_dcm
 
-/* the Jacobians' matrices, named by shape (rows x columns), and the DCM's (3,3,4) */
-#define ROW3_AT(T, p, st, i)                                                                   \
-    {DCM_AT(T, p, st, i, 0), DCM_AT(T, p, st, i, 1), DCM_AT(T, p, st, i, 2)}
-#define ROW4_AT(T, p, st, i)                                                                   \
-    {DCM_AT(T, p, st, i, 0), DCM_AT(T, p, st, i, 1), DCM_AT(T, p, st, i, 2), DCM_AT(T, p, st, i, 3)}
+/* the Jacobians' matrices (outputs only), named by shape (rows x columns), and the
+ * DCM's (3,3,4) */
 #define STORE_MAT(T, p, st, v, rows, cols)                                                     \
     do {                                                                                       \
         int i_, j_;                                                                            \
@@ -99,29 +96,13 @@ typedef int qn_boolf;
                 DCM_AT(T, p, st, i_, j_) = (v).m[i_][j_];                                      \
     } while (0)
 #define NCORE_mat3x4 2
-#define LOAD_mat3x4(S, T, p, st)                                                               \
-    ((qn_mat3x4##S){{ROW4_AT(T, p, st, 0), ROW4_AT(T, p, st, 1), ROW4_AT(T, p, st, 2)}})
 #define STORE_mat3x4(T, p, st, v) STORE_MAT(T, p, st, v, 3, 4)
 #define NCORE_mat4x3 2
-#define LOAD_mat4x3(S, T, p, st)                                                               \
-    ((qn_mat4x3##S){                                                                           \
-        {ROW3_AT(T, p, st, 0), ROW3_AT(T, p, st, 1), ROW3_AT(T, p, st, 2), ROW3_AT(T, p, st, 3)}})
 #define STORE_mat4x3(T, p, st, v) STORE_MAT(T, p, st, v, 4, 3)
 #define NCORE_mat4 2
-#define LOAD_mat4(S, T, p, st)                                                                 \
-    ((qn_mat4##S){                                                                             \
-        {ROW4_AT(T, p, st, 0), ROW4_AT(T, p, st, 1), ROW4_AT(T, p, st, 2), ROW4_AT(T, p, st, 3)}})
 #define STORE_mat4(T, p, st, v) STORE_MAT(T, p, st, v, 4, 4)
 #define NCORE_mat3x3x4 3
 #define T334_AT(T, p, st, i, j, k) AT(T, p, (i) * (st)[0] + (j) * (st)[1] + (k) * (st)[2])
-#define FIBER4_AT(T, p, st, i, j)                                                              \
-    {T334_AT(T, p, st, i, j, 0), T334_AT(T, p, st, i, j, 1), T334_AT(T, p, st, i, j, 2),        \
-     T334_AT(T, p, st, i, j, 3)}
-#define MATRIX34_AT(T, p, st, i)                                                               \
-    {FIBER4_AT(T, p, st, i, 0), FIBER4_AT(T, p, st, i, 1), FIBER4_AT(T, p, st, i, 2)}
-#define LOAD_mat3x3x4(S, T, p, st)                                                             \
-    ((qn_mat3x3x4##S){                                                                         \
-        {MATRIX34_AT(T, p, st, 0), MATRIX34_AT(T, p, st, 1), MATRIX34_AT(T, p, st, 2)}})
 #define STORE_mat3x3x4(T, p, st, v)                                                            \
     do {                                                                                       \
         int i_, j_, k_;                                                                        \
@@ -216,10 +197,6 @@ typedef int qn_boolf;
 #define NREAL_ypr 3
 #define NREAL_dcm 9
 #define NREAL_mat3 9
-#define NREAL_mat3x4 12
-#define NREAL_mat4x3 12
-#define NREAL_mat4 16
-#define NREAL_mat3x3x4 36
 #define NREAL_euler 3
 #define NREAL_real 1
 #define PACKED_quat(T, st) ((st)[0] == (npy_intp)sizeof(T))
@@ -651,6 +628,9 @@ BATCH_1_1(quat_to_mrp, qn_quat_to_mrp_n, quat, vec3)
 BATCH_1_1(mrp_to_quat, qn_mrp_to_quat_n, vec3, quat)
 BATCH_1_1(quat_to_gibbs, qn_quat_to_gibbs_n, quat, vec3)
 BATCH_1_1(gibbs_to_quat, qn_gibbs_to_quat_n, vec3, quat)
+/* the smallest rotation between two directions, and fractional rotation */
+LOOP_2_1(rotation_between, qn_rotation_between, vec3, vec3, quat)
+LOOP_2_1(power, qn_power, quat, real, quat)
 
 /* The Euler-sequence functions: one gufunc per sequence, made by the same loop
  * macros. The sequence is the loop's data pointer (numpy's per-loop static
@@ -775,6 +755,9 @@ static gufunc_spec specs[] = {
     {"to_ref_jacobian", LOOPS(to_ref_jacobian), TYPES4, 2, 2, "(4),(3)->(3,4),(3,3)", 0},
     {"multiply_jacobian", LOOPS(multiply_jacobian), TYPES4, 2, 2, "(4),(4)->(4,4),(4,4)", 0},
     {"quat_rate_jacobian", LOOPS(quat_rate_jacobian), TYPES4, 2, 2, "(4),(3)->(4,4),(4,3)", 0},
+    /* the smallest rotation between two directions, and fractional rotation */
+    {"rotation_between", LOOPS(rotation_between), TYPES3, 2, 1, "(3),(3)->(4)", 0},
+    {"power", LOOPS(power), TYPES3, 2, 1, "(4),()->(4)", 0},
 };
 
 /* Made once per Euler sequence; the module attribute of each name is a dict
