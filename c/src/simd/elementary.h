@@ -15,6 +15,8 @@
  * long double over their whole ranges and holds them to 1 ulp.
  */
 
+#include "payne_hanek.h"
+
 #define QN_VC(c) V_SET(QN_C(c))
 
 #if QN_IS_FLOAT
@@ -29,7 +31,7 @@ static const float QN_V(cos_poly)[] = {0.0416666456f, -0.00138873165f, 2.4433156
 #define QN_V_PIO2_2 (-4.371138828673793e-08f)
 #define QN_V_PIO2_3 (-1.7151245100058819e-15f)
 #define QN_V_PIO2_4 1.056299898220315e-23f
-#define QN_V_TRIG_MAX 65536.0f /* beyond, the C library's sinf and cosf */
+#define QN_V_TRIG_MAX 65536.0f /* beyond, Payne & Hanek's reduction */
 #define QN_V_TINY 0x1p-100f /* atan2: inputs below are scaled by QN_V_UNTINY */
 #define QN_V_UNTINY 0x1p+50f
 #else
@@ -47,7 +49,7 @@ static const double QN_V(cos_poly)[] = {0.041666666666666595,   -0.0013888888888
 #define QN_V_PIO2_1 1.5707963267948966
 #define QN_V_PIO2_2 6.123233995736766e-17
 #define QN_V_PIO2_3 (-1.4973849048591698e-33)
-#define QN_V_TRIG_MAX 1048576.0 /* beyond, the C library's sin and cos */
+#define QN_V_TRIG_MAX 1048576.0 /* beyond, Payne & Hanek's reduction */
 #define QN_V_TINY 0x1p-960 /* atan2: inputs below are scaled by QN_V_UNTINY */
 #define QN_V_UNTINY 0x1p+100
 #endif
@@ -167,8 +169,10 @@ QN_VFN VR QN_V(atan2_known)(VR y, VR x, int known)
  * reduction (1980, ch. 8) with FMA: x - k C1 is exact for the C1 nearest
  * pi/2, and the next parts of pi/2 are taken in a head-tail pair (Knuth's
  * TwoSum, TAOCP vol. 2, 4.2.2), so r carries twice the working precision
- * into the polynomials. Lanes with |x| above QN_V_TRIG_MAX, or not finite, are
- * given the C library's sin and cos.
+ * into the polynomials. Lanes with |x| above QN_V_TRIG_MAX (where k C1 would
+ * lose bits) are reduced one at a time by Payne & Hanek's method instead
+ * (payne_hanek.h; float lanes as doubles), into the same polynomials; lanes
+ * not finite give NaN by the way.
  */
 QN_VFN void QN_V(sincos)(VR x, VR *s, VR *c)
 {
@@ -185,6 +189,29 @@ QN_VFN void QN_V(sincos)(VR x, VR *s, VR *c)
 #if QN_IS_FLOAT
     rl = V_FNMA(k, QN_VC(QN_V_PIO2_4), rl);
 #endif
+    big = M_BITS(V_LE(V_ABS(x), QN_VC(QN_V_TRIG_MAX))) ^ M_ALL_BITS;
+    if (big) {
+        QN_REAL xs[QN_W], ks[QN_W], hs[QN_W], ls[QN_W];
+        int l;
+        V_STOREU(xs, x);
+        V_STOREU(ks, k);
+        V_STOREU(hs, rh);
+        V_STOREU(ls, rl);
+        for (l = 0; l < QN_W; l++)
+            if ((big >> l & 1) && QN_M(fabs)(xs[l]) <= QN_REAL_MAX) {
+#if QN_IS_FLOAT
+                double h, lo;
+                ks[l] = (float)qn_reduce_huge(xs[l], &h, &lo);
+                hs[l] = (float)h;
+                ls[l] = (float)(h - hs[l] + lo); /* h - hs[l] is exact */
+#else
+                ks[l] = qn_reduce_huge(xs[l], &hs[l], &ls[l]);
+#endif
+            }
+        k = V_LOADU(ks);
+        rh = V_LOADU(hs);
+        rl = V_LOADU(ls);
+    }
     z = V_MUL(rh, rh);
     hz = V_MUL(QN_VC(0.5), z);
     w = V_SUB(one, hz);
@@ -203,21 +230,6 @@ QN_VFN void QN_V(sincos)(VR x, VR *s, VR *c)
     *s = V_NEG_IF(neg, V_SEL(odd, cr, sr));
     *c = V_NEG_IF(M_XOR(odd, neg), V_SEL(odd, sr, cr));
     *s = V_SEL(V_EQ(x, QN_VC(0)), x, *s); /* sin(-0) = -0 */
-    big = M_BITS(V_LE(V_ABS(x), QN_VC(QN_V_TRIG_MAX))) ^ M_ALL_BITS;
-    if (big) {
-        QN_REAL xs[QN_W], ss[QN_W], cs[QN_W];
-        int l;
-        V_STOREU(xs, x);
-        V_STOREU(ss, *s);
-        V_STOREU(cs, *c);
-        for (l = 0; l < QN_W; l++)
-            if (big >> l & 1) {
-                ss[l] = QN_M(sin)(xs[l]);
-                cs[l] = QN_M(cos)(xs[l]);
-            }
-        *s = V_LOADU(ss);
-        *c = V_LOADU(cs);
-    }
 }
 
 QN_VFN VR QN_V(atan2)(VR y, VR x)
