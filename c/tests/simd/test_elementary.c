@@ -2,9 +2,11 @@
  * test_elementary.c — atan2, sin and cos of c/src/simd/elementary.h, in ulp,
  * for the one-lane backend (the single-value functions') and every vector
  * backend of the build that this CPU runs: against mpmath
- * (tests/reference/data/atan2.txt and sincos.txt, path as argv[1]) and
- * against the C library's long double functions over random inputs of their
- * whole ranges; C99's special values. The core is included whole (not
+ * (tests/reference/data/atan2.txt, sincos.txt and sincos_huge.txt, the last
+ * beyond the Cody-Waite reduction; path as argv[1]) and against the C
+ * library's long double functions over random inputs of their whole ranges
+ * (sin and cos only where that library reduces their argument right: not
+ * MinGW-w64's); C99's special values. The core is included whole (not
  * linked), to reach its static functions. Built with -std=c99 -pedantic under
  * ASan and UBSan by `make test-c`. argv[2], when given: the random inputs of
  * each of the sweeps' four rounds, at most 65536 (the default); the emulated
@@ -37,7 +39,17 @@ typedef struct {
     int (*runs)(void);
 } isa;
 
-static int always(void) { return 1; }
+/* Whether the C library's fma() and fmaf() round once, as C99 asks; the one-lane backend
+ * without the FMA instruction calls them. MinGW-w64's do not (its fma() rounds the product
+ * to 64 bits first, and its fmaf() is wrong in cancellations): there that build gives other
+ * bits and is not tested (it serves only CPUs without FMA). volatile: GCC would fold the
+ * calls at compile time. */
+static int libm_fma_right(void)
+{
+    volatile double a = 1 + 0x1p-52, b = 1 - 0x1p-52, c = -1;
+    volatile float af = -0x1.59ea7p+0f, bf = -0x1.bc3b26p+0f, cf = -0x1.2c2142p+1f;
+    return fma(a, b, c) == -0x1p-104 && fmaf(af, bf, cf) == 0x1.504e5p-23f;
+}
 
 /* the one-lane backend (the single-value functions'), as FN##_1 or FN##_1fma */
 #define ONE_LANE_FUNCTIONS(S)                                                                  \
@@ -89,8 +101,8 @@ LANE_FUNCTIONS(avx2, "avx2,fma", _mm256, __m256)
     {NAME, W, WF, lanes_atan2_##ISA, lanes_atan2f_##ISA, lanes_sincos_##ISA, lanes_sincosf_##ISA, \
      RUNS}
 #define X86_LIST                                                                               \
-    ONE_LANE("one lane", _1, always), ONE_LANE("one lane, fma", _1fma, qn_have_fma),           \
-        ISA("avx2+fma", avx2, 4, 8, qn_have_avx2)
+    ONE_LANE("one lane", _1, libm_fma_right),                                                  \
+        ONE_LANE("one lane, fma", _1fma, qn_have_fma), ISA("avx2+fma", avx2, 4, 8, qn_have_avx2)
 #if defined(QN_SIMD_AVX512)
 LANE_FUNCTIONS(avx512, "avx512f,avx512dq,avx2,fma", _mm512, __m512)
 #define ISA_LIST {X86_LIST, ISA("avx512", avx512, 8, 16, qn_have_avx512)}
@@ -98,6 +110,7 @@ LANE_FUNCTIONS(avx512, "avx512f,avx512dq,avx2,fma", _mm512, __m512)
 #define ISA_LIST {X86_LIST}
 #endif
 #elif defined(QN_SIMD_NEON)
+static int always(void) { return 1; }
 static void atan2_lanes(const double *y, const double *x, double *r)
 {
     vst1q_f64(r, atan2_neon(vld1q_f64(y), vld1q_f64(x)));
@@ -121,10 +134,10 @@ static void sincos_lanesf(const float *x, float *s, float *c)
     vst1q_f32(c, vc);
 }
 #define ISA_LIST                                                                               \
-    {ONE_LANE("one lane", _1, always),                                                         \
+    {ONE_LANE("one lane", _1, libm_fma_right),                                                 \
      {"neon", 2, 4, atan2_lanes, atan2_lanesf, sincos_lanes, sincos_lanesf, always}}
 #else
-#define ISA_LIST {ONE_LANE("one lane", _1, always)}
+#define ISA_LIST {ONE_LANE("one lane", _1, libm_fma_right)}
 #endif
 
 /* ulp of the exact value v in a format of `mant` bits and least exponent `emin` */
@@ -205,12 +218,46 @@ static int read_table(const char *dir, const char *name, int cols, table *t)
     return t->n;
 }
 
+/* sin and cos of every row of dir/name.txt ("label x sin_head sin_tail cos_head cos_tail") */
+static void test_sincos_table(const char *dir, const char *name)
+{
+    static table t;
+    static double a[MAX_ROWS], s[MAX_ROWS], c[MAX_ROWS];
+    static float af[MAX_ROWS], sf[MAX_ROWS], cf[MAX_ROWS];
+    worst_case ws = {0, {0, 0}}, wsf = {0, {0, 0}};
+    int i, nf = 0;
+    if (!read_table(dir, name, 5, &t))
+        return;
+    for (i = 0; i < t.n; i++) {
+        a[i] = t.v[i][0];
+        if (t.is32[i])
+            af[nf++] = (float)a[i];
+    }
+    eval_sincos(a, s, c, t.n);
+    eval_sincosf(af, sf, cf, nf);
+    for (i = 0, nf = 0; i < t.n; i++) {
+        note(&ws, ulps(s[i], t.v[i][1], t.v[i][2], 0), a[i], 0);
+        note(&ws, ulps(c[i], t.v[i][3], t.v[i][4], 0), a[i], 1);
+        if (t.is32[i]) {
+            note(&wsf, ulps(sf[nf], t.v[i][1], t.v[i][2], 1), a[i], 0);
+            note(&wsf, ulps(cf[nf], t.v[i][3], t.v[i][4], 1), a[i], 1);
+            nf++;
+        }
+    }
+    printf("sin, cos vs mpmath (%s), %d rows: %.3f ulp (double, %s at %.17g), %d rows: "
+           "%.3f ulp (float, %s at %.9g)\n",
+           name, t.n, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], nf, wsf.worst,
+           wsf.at[1] ? "cos" : "sin", wsf.at[0]);
+    CHECK(ws.worst <= SINCOS_ULP, "sin, cos (double) within their ulp of mpmath");
+    CHECK(wsf.worst <= SINCOSF_ULP, "sin, cos (float) within their ulp of mpmath");
+}
+
 static void test_mpmath(const char *dir)
 {
     static table t;
-    static double a[MAX_ROWS], b[MAX_ROWS], s[MAX_ROWS], c[MAX_ROWS];
-    static float af[MAX_ROWS], bf[MAX_ROWS], sf[MAX_ROWS], cf[MAX_ROWS];
-    worst_case wa = {0, {0, 0}}, waf = {0, {0, 0}}, ws = {0, {0, 0}}, wsf = {0, {0, 0}};
+    static double a[MAX_ROWS], b[MAX_ROWS], s[MAX_ROWS];
+    static float af[MAX_ROWS], bf[MAX_ROWS], sf[MAX_ROWS];
+    worst_case wa = {0, {0, 0}}, waf = {0, {0, 0}};
     int i, nf = 0;
     if (read_table(dir, "atan2", 4, &t)) {
         for (i = 0; i < t.n; i++) {
@@ -233,31 +280,8 @@ static void test_mpmath(const char *dir)
         CHECK(wa.worst <= ATAN2_ULP, "atan2 (double) within its stated ulp of mpmath");
         CHECK(waf.worst <= ATAN2F_ULP, "atan2 (float) within its stated ulp of mpmath");
     }
-    nf = 0;
-    if (read_table(dir, "sincos", 5, &t)) {
-        for (i = 0; i < t.n; i++) {
-            a[i] = t.v[i][0];
-            if (t.is32[i])
-                af[nf++] = (float)a[i];
-        }
-        eval_sincos(a, s, c, t.n);
-        eval_sincosf(af, sf, cf, nf);
-        for (i = 0, nf = 0; i < t.n; i++) {
-            note(&ws, ulps(s[i], t.v[i][1], t.v[i][2], 0), a[i], 0);
-            note(&ws, ulps(c[i], t.v[i][3], t.v[i][4], 0), a[i], 1);
-            if (t.is32[i]) {
-                note(&wsf, ulps(sf[nf], t.v[i][1], t.v[i][2], 1), a[i], 0);
-                note(&wsf, ulps(cf[nf], t.v[i][3], t.v[i][4], 1), a[i], 1);
-                nf++;
-            }
-        }
-        printf("sin, cos vs mpmath, %d rows: %.3f ulp (double, %s at %.17g), %d rows: "
-               "%.3f ulp (float, %s at %.9g)\n",
-               t.n, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], nf, wsf.worst,
-               wsf.at[1] ? "cos" : "sin", wsf.at[0]);
-        CHECK(ws.worst <= SINCOS_ULP, "sin, cos (double) within their ulp of mpmath");
-        CHECK(wsf.worst <= SINCOSF_ULP, "sin, cos (float) within their ulp of mpmath");
-    }
+    test_sincos_table(dir, "sincos");
+    test_sincos_table(dir, "sincos_huge");
 }
 
 /* ---- random inputs of the whole range against long double ---------------- */
@@ -288,12 +312,24 @@ static double ulps_ld(double got, long double ref, int is_float)
 enum { SWEEP = 65536 };
 static int sweep = SWEEP;
 
+/* Whether the C library's sinl and cosl reduce their argument right (MinGW-w64's use a
+ * pi/2 of 64 bits: thousands of ulp off near the zeros of sin and cos beyond a few turns,
+ * and sinl(1e22) = 0.46); if not, sin and cos are checked against mpmath only (sincos.txt,
+ * sincos_huge.txt). The true values from mpmath; volatile: GCC would fold the calls at
+ * compile time. */
+static volatile long double probe_1e22 = 1e22L;
+static int trig_ld_right(void)
+{
+    return ulps_ld(-0.8522008497671888, sinl(probe_1e22), 0) < 1 &&
+           ulps_ld(0.5232147853951389, cosl(probe_1e22), 0) < 1;
+}
+
 static void test_sweeps(void)
 {
     static double y[SWEEP], x[SWEEP], r[SWEEP], s[SWEEP], c[SWEEP];
     static float yf[SWEEP], xf[SWEEP], rf[SWEEP], sf[SWEEP], cf[SWEEP];
     worst_case wa = {0, {0, 0}}, waf = {0, {0, 0}}, ws = {0, {0, 0}}, wsf = {0, {0, 0}};
-    int round, i;
+    int round, i, trig_ld = trig_ld_right();
     for (round = 0; round < 4; round++) {
         /* atan2: the whole range, then ratios within 2^+-8 (every reduction interval) */
         for (i = 0; i < sweep; i++) {
@@ -308,7 +344,9 @@ static void test_sweeps(void)
             note(&wa, ulps_ld(r[i], atan2l(y[i], x[i]), 0), y[i], x[i]);
             note(&waf, ulps_ld(rf[i], atan2l(yf[i], xf[i]), 1), yf[i], xf[i]);
         }
-        /* sin, cos: within a few turns, up to the vector reduction's limit, everywhere */
+        if (!trig_ld)
+            continue;
+        /* sin, cos: within a few turns, up to the Cody-Waite reduction's limit, everywhere */
         for (i = 0; i < sweep; i++) {
             x[i] = round == 0 ? wide(-3, 2) : round == 1 ? wide(-30, 20) : wide(-1074, 1023);
             xf[i] = (float)(round == 0   ? wide(-3, 2)
@@ -327,11 +365,17 @@ static void test_sweeps(void)
     printf("atan2 vs long double, %d pairs: %.3f ulp (double, at %.17g, %.17g), "
            "%.3f ulp (float, at %.9g, %.9g)\n",
            4 * sweep, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
+    CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "atan2 within its ulp, sweep");
+    if (!trig_ld) {
+        printf("sin, cos vs long double: not run, the C library's sinl(1e22) = %.17g and "
+               "cosl(1e22) = %.17g are wrong\n",
+               (double)sinl(probe_1e22), (double)cosl(probe_1e22));
+        return;
+    }
     printf("sin, cos vs long double, %d inputs: %.3f ulp (double, %s at %.17g), "
            "%.3f ulp (float, %s at %.9g)\n",
            4 * sweep, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
            wsf.at[1] ? "cos" : "sin", wsf.at[0]);
-    CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "atan2 within its ulp, sweep");
     CHECK(ws.worst <= SINCOS_ULP && wsf.worst <= SINCOSF_ULP,
           "sin, cos within their ulp, sweep");
 }
@@ -381,12 +425,15 @@ static void test_special_values(void)
 
 #if defined(QN_SIMD_AVX2)
 /* The two builds of the one-lane backend, by the C library's fma() and by the FMA
- * instruction, give the same bits (fma() is correctly rounded, whichever way the C
+ * instruction, give the same bits (where fma() is correctly rounded, whichever way the C
  * library computes it), over inputs of the whole range. */
 static void test_one_lane_builds(void)
 {
     int i, same_bits = 1;
-    for (i = 0; i < 4 * sweep && qn_have_fma(); i++) {
+    if (!libm_fma_right())
+        printf("one lane: the builds by fma() and by the FMA instruction not compared (the C "
+               "library's fma() or fmaf() rounds twice)\n");
+    for (i = 0; i < 4 * sweep && qn_have_fma() && libm_fma_right(); i++) {
         double y = wide(-1074, 1023), x = i % 2 ? wide(-1074, 1023) : wide(-8, 8), s[2], c[2];
         float yf = (float)wide(-149, 127), xf = (float)wide(-8, 8), sf[2], cf[2];
         double r[2] = {atan2_1(y, x), atan2_1fma(y, x)};
@@ -420,7 +467,9 @@ int main(int argc, char **argv)
     for (k = 0; k < sizeof isas / sizeof isas[0]; k++) {
         v = &isas[k];
         if (!v->runs()) {
-            printf("test_elementary: this CPU lacks %s; its functions are not tested here\n",
+            printf("test_elementary: %s; the functions of %s are not tested here\n",
+                   v->runs == libm_fma_right ? "the C library's fma() or fmaf() rounds twice"
+                                             : "this CPU lacks them",
                    v->name);
             continue;
         }
