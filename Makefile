@@ -167,10 +167,7 @@ MINGW_CC ?= x86_64-w64-mingw32-gcc
 WINE ?= $(firstword $(shell command -v wine wine64 2>/dev/null) /usr/lib/wine/wine64)
 CROSS_RANDOM ?= 20000
 CROSS_SWEEP ?= 8192
-CROSS_TESTS_neon := test_attitude test_elementary test_vn test_ext_layers
-# not test_elementary: it finds MinGW-w64's C library (libmingwex) wrong, and the core gives
-# the C library's sin and cos for |x| > QN_V_TRIG_MAX (sin(1e22) = 0.46, not -0.85)
-CROSS_TESTS_windows := test_attitude test_vn test_ext_layers
+CROSS_TESTS := test_attitude test_elementary test_vn test_ext_layers
 
 # $(call cross_rules,FOLDER,COMPILER,LIBS,SUFFIX): the rules of one cross build (SUFFIX .exe
 # for Windows, which MinGW's gcc appends anyway)
@@ -199,14 +196,12 @@ $(eval $(call cross_rules,windows,$(MINGW_CC),,.exe))
 # $(call run_cross,FOLDER,RUNNER,SUFFIX): the cross-built tests of FOLDER run by RUNNER, each
 # test's last line shown (its whole end when it fails), its exit status kept
 define run_cross
-$(MAKE) --no-print-directory -s $(J2) $(patsubst %,$(BUILD)/$(1)/%$(3),$(CROSS_TESTS_$(1))) && \
+$(MAKE) --no-print-directory -s $(J2) $(patsubst %,$(BUILD)/$(1)/%$(3),$(CROSS_TESTS)) && \
 run() { t=$$1; shift; "$$@" > $(BUILD)/$(1)/$$t.log 2>&1; rc=$$?; \
     if [ $$rc -ne 0 ]; then tail -30 $(BUILD)/$(1)/$$t.log; fi; \
     echo "$(1)/$$t: $$(tail -1 $(BUILD)/$(1)/$$t.log)"; return $$rc; } && \
 run test_attitude $(2) $(BUILD)/$(1)/test_attitude$(3) tests/reference/data $(CROSS_RANDOM) && \
-$(if $(filter test_elementary,$(CROSS_TESTS_$(1))),\
-    run test_elementary $(2) $(BUILD)/$(1)/test_elementary$(3) tests/reference/data $(CROSS_SWEEP), \
-    echo "$(1)/test_elementary: not run (the C library's sin and cos, see CROSS_TESTS_$(1))") && \
+run test_elementary $(2) $(BUILD)/$(1)/test_elementary$(3) tests/reference/data $(CROSS_SWEEP) && \
 if [ -d "$(QUATNAV_VECTORNAV_DATA)" ]; then \
     run test_vn $(2) $(BUILD)/$(1)/test_vn$(3) "$(QUATNAV_VECTORNAV_DATA)"; \
 else echo "QUATNAV_VECTORNAV_DATA=$(QUATNAV_VECTORNAV_DATA) is not a folder: VN-100 capture tests skipped" && \
