@@ -584,7 +584,8 @@ static double QN_S(max_diff)(const QN_REAL *a, const QN_REAL *b, int k)
 /* The batch functions: every element is the function of its own input alone
  * (the whole array, the element alone and in place give the same bits) and
  * agrees with the single-value function to a few ulp, also next to invalid
- * elements and elements that need rescaling or the C library's sin and cos. */
+ * elements and elements that need rescaling or the huge-argument reduction of
+ * sin and cos. */
 #define BATCH_N 37
 #define QN_R(p) ((QN_REAL *)(void *)(p))
 #define BATCH_CHECK(what, call1, got, ref, k)                                                  \
