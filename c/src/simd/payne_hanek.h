@@ -74,8 +74,9 @@ static double qn_pow2(int e)
  * bits carry k mod 4 (two bits) and the fraction (254 bits). The bits beyond
  * the window add less than 2^-199 to that fraction, whose size is at least
  * 2^-63 for every double (the double nearest a multiple of pi/2 is
- * 6381956970095103 2^797, 2^-61 from it in quarter turns: Muller, ch. 11), so
- * 128 bits of the fraction are exact or nearly; their product with pi/2 gives r.
+ * 6381956970095103 2^797, 2^-61.5 from it in quarter turns: Muller, ch. 11), so
+ * the 128 bits from its leading one are right to 2^-136 relative; their product
+ * with pi/2 gives r.
  */
 static int qn_reduce_huge(double x, double *rh, double *rl)
 {
