@@ -360,6 +360,7 @@ reference: venv
 	$(PY) tests/reference/generate_so3.py
 	$(PY) tests/reference/generate_jacobians.py
 	$(PY) tests/reference/generate_align.py
+	$(PY) tests/reference/generate_sincos_huge.py
 
 clean:
 	rm -rf build $(VENV)
