@@ -53,9 +53,10 @@ def test_every_array_function_has_out() -> None:
 
 def test_angles_in_or_out_have_degrees() -> None:
     """Body rates are rad/s as the sensor sends them; angles (radians) have degrees=.
-    Not the Jacobians: their units in degrees are one product for the caller (see
-    quatnav._jacobians), and their loops are no batch loops with degrees twins."""
-    jacobians = [f for f in PUBLIC if f.__name__.endswith("_jacobian")]
+    Not the Jacobians of the conversions: their units in degrees are one product for the
+    caller (see quatnav._jacobians). The SO(3) Jacobians and M take angles and give
+    matrices without a unit, so they have degrees= for their angles."""
+    jacobians = [getattr(qn, name) for name in _jacobians.__all__]
     assert all("degrees" not in inspect.signature(f).parameters for f in jacobians)
     with_angles = [f for f in PUBLIC if "radians" in documented_sections(f) and f not in jacobians]
     assert len(with_angles) >= 14

@@ -411,3 +411,23 @@ def test_vn310_yprU_to_error_covariance(vectornav_dir: Path, name: str) -> None:
     scale = std.max(axis=-1) ** 2 / np.cos(np.radians(ypr[:, 1])) ** 2
     err = np.abs(back - np.einsum("ni,ij->nij", std**2, np.eye(3))).max(axis=(-2, -1))
     assert (err <= 1e-14 * scale).all(), (err / scale).max()
+
+
+def test_ypr_error_jacobian_is_the_chain_of_the_conversion_jacobians(
+    rng: np.random.Generator,
+) -> None:
+    """M^-1 = d(yaw, pitch, roll)/d delta_theta at 0, by the chain rule through
+    q_true == multiply(rotvec_to_quat(delta_theta), q): quat_to_ypr_jacobian(q) @
+    multiply_jacobian(identity, q)[0] @ rotvec_to_quat_jacobian(0). Two derivations
+    written apart (uncertainty.h and jacobians.h) give one matrix."""
+    ypr = np.column_stack(
+        [rng.uniform(-3, 3, 500), rng.uniform(-1.5, 1.5, 500), rng.uniform(-3, 3, 500)]
+    )
+    q = qn.ypr_to_quat(ypr)
+    identity = np.broadcast_to([0.0, 0.0, 0.0, 1.0], q.shape)
+    dq_dtheta = qn.multiply_jacobian(identity, q)[0] @ qn.rotvec_to_quat_jacobian(np.zeros(3))
+    chain = qn.quat_to_ypr_jacobian(q) @ dq_dtheta
+    got = np.linalg.inv(qn.ypr_error_jacobian(ypr))
+    scale = 1 / np.cos(ypr[:, 1])  # yaw and roll rows grow as 1/cos(pitch)
+    err = np.abs(got - chain).max(axis=(-2, -1)) / scale
+    assert err.max() <= 1e-13, f"worst {err.max():.2e}"

@@ -1021,6 +1021,7 @@ def write_table(
     rows: Sequence[Row],
     notes: Sequence[str],
     exact_out: bool = False,
+    script: str = "generate.py",
 ) -> int:
     labels = [r[0] for r in rows]
     check(len(set(labels)) == len(labels), f"duplicate labels in {name}")
@@ -1033,7 +1034,7 @@ def write_table(
             else f"outputs mpmath {mp.dps}-digit values to {OUT_DIGITS} significant digits"
         ),
         *(f"# {n}" for n in notes),
-        "# written by tests/reference/generate.py; do not edit",
+        f"# written by tests/reference/{script}; do not edit",
     ]
     for label, xin, yout in rows:
         check(

@@ -23,11 +23,9 @@ from collections.abc import Sequence
 # run as a script from any folder: its own folder, with generate.py, is on sys.path
 from generate import (
     CHECK_TOL,
-    DATA,
     EPSILONS,
     F32,
     F64,
-    OUT_DIGITS,
     Prec,
     aa_quat,
     check,
@@ -38,6 +36,7 @@ from generate import (
     rand_axis,
     rand_unit_quat,
     uniform,
+    write_table,
 )
 from mpmath import mp, mpf
 
@@ -192,39 +191,9 @@ def power_rows(p: Prec, rng: random.Random) -> list[Row]:
     return rows
 
 
-def write(
-    name: str,
-    cols_in: Sequence[str],
-    cols_out: Sequence[str],
-    rows: Sequence[Row],
-    notes: Sequence[str],
-) -> int:
-    labels = [r[0] for r in rows]
-    check(len(set(labels)) == len(labels), f"duplicate labels in {name}")
-    lines = [
-        "# " + " ".join(["label", *cols_in, *cols_out]),
-        f"# inputs {len(cols_in)} outputs {len(cols_out)}; inputs exact (float repr), "
-        f"outputs mpmath {mp.dps}-digit values to {OUT_DIGITS} significant digits",
-        *(f"# {n}" for n in notes),
-        "# written by tests/reference/generate_align.py; do not edit",
-    ]
-    for label, xin, yout in rows:
-        check(
-            " " not in label and len(xin) == len(cols_in) and len(yout) == len(cols_out),
-            f"row {label}",
-        )
-        lines.append(
-            " ".join(
-                [label, *(repr(float(v)) for v in xin), *(mp.nstr(v, OUT_DIGITS) for v in yout)]
-            )
-        )
-    (DATA / f"{name}.txt").write_text("\n".join(lines) + "\n")
-    return len(rows)
-
-
 def main() -> None:
     rng = random.Random(SEED)
-    n = write(
+    n = write_table(
         "align_rotation_between",
         ["a0", "a1", "a2", "b0", "b1", "b2"],
         ["q0", "q1", "q2", "q3"],
@@ -233,13 +202,15 @@ def main() -> None:
             "q: the smallest rotation with to_body(q, a/|a|) == b/|b|, canonical (w >= 0)",
             "exactly 180 degrees: axis unit(a x e_k), k of a's first smallest |component|",
         ],
+        script="generate_align.py",
     )
-    m = write(
+    m = write_table(
         "align_power",
         ["q0", "q1", "q2", "q3", "t"],
         ["r0", "r1", "r2", "r3"],
         [*power_rows(F64, rng), *power_rows(F32, rng)],
         ["r: the rotation by t times the angle of the canonical q/|q| about its axis"],
+        script="generate_align.py",
     )
     print(f"align_rotation_between.txt: {n} rows, align_power.txt: {m} rows")
 

@@ -24,7 +24,6 @@ python tests/reference/generate_so3.py
 
 from __future__ import annotations
 
-import math
 import random
 import sys
 import time
@@ -35,15 +34,14 @@ from mpmath import mp, mpf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from generate import (
-    DATA,
     F32,
     F64,
-    OUT_DIGITS,
     Prec,
     check,
     hamilton,
     rand_axis,
     uniform,
+    write_table,
     ypr_quat_mp,
 )
 
@@ -281,34 +279,6 @@ def cov_rows(cases: list[tuple[str, tuple]], p: Prec, rng: random.Random) -> lis
     return rows
 
 
-def write(
-    name: str,
-    cols_in: Sequence[str],
-    cols_out: Sequence[str],
-    rows: Sequence[Row],
-    notes: Sequence[str],
-) -> int:
-    labels = [r[0] for r in rows]
-    check(len(set(labels)) == len(labels), f"duplicate labels in {name}")
-    lines = [
-        "# " + " ".join(["label", *cols_in, *cols_out]),
-        f"# inputs {len(cols_in)} outputs {len(cols_out)}; inputs exact (float repr), "
-        f"outputs mpmath {mp.dps}-digit values to {OUT_DIGITS} significant digits",
-        *(f"# {n}" for n in notes),
-        "# written by tests/reference/generate_so3.py; do not edit",
-    ]
-    for label, xin, yout in rows:
-        check(len(xin) == len(cols_in) and len(yout) == len(cols_out), f"row {label}")
-        check(all(math.isfinite(v) for v in xin), f"non-finite input in {label}")
-        lines.append(
-            " ".join(
-                [label, *(repr(float(v)) for v in xin), *(mp.nstr(v, OUT_DIGITS) for v in yout)]
-            )
-        )
-    (DATA / f"{name}.txt").write_text("\n".join(lines) + "\n")
-    return len(rows)
-
-
 def mat_cols(name: str) -> list[str]:
     return [f"{name}{i}{j}" for i in range(3) for j in range(3)]
 
@@ -318,7 +288,7 @@ def main() -> None:
     rng = random.Random(SEED)
     counts = {}
     phis = rotvec_cases(F64, rng, 40) + rotvec_cases(F32, rng, 10)
-    counts["so3_jacobians"] = write(
+    counts["so3_jacobians"] = write_table(
         "so3_jacobians",
         ["phi0", "phi1", "phi2"],
         mat_cols("jr") + mat_cols("jl") + mat_cols("jrinv") + mat_cols("jlinv"),
@@ -327,23 +297,26 @@ def main() -> None:
             "right and left Jacobians of the rotation-vector exponential and their inverses,"
             " row-major; Exp(phi + d) ~= multiply(Exp(J_r d), Exp(phi)) in quatnav's multiply",
         ],
+        script="generate_so3.py",
     )
     yprs = ypr_cases(F64, rng, 30, True) + ypr_cases(F32, rng, 10, True)
-    counts["so3_ypr_error_jacobian"] = write(
+    counts["so3_ypr_error_jacobian"] = write_table(
         "so3_ypr_error_jacobian",
         ["yaw", "pitch", "roll"],
         mat_cols("m"),
         ypr_jacobian_rows(yprs),
         ["M = d delta_theta / d(yaw, pitch, roll) by mpmath differentiation of the composition"],
+        script="generate_so3.py",
     )
     cov = cov_rows(ypr_cases(F64, rng, 30, False), F64, rng)
     cov += cov_rows(ypr_cases(F32, rng, 10, False), F32, rng)
-    counts["so3_ypr_cov"] = write(
+    counts["so3_ypr_cov"] = write_table(
         "so3_ypr_cov",
         ["yaw", "pitch", "roll", *mat_cols("cov")],
         mat_cols("err") + mat_cols("ypr"),
         cov,
         ["err = M cov M^T and ypr = M^-1 cov M^-T for the same symmetric cov (row-major)"],
+        script="generate_so3.py",
     )
     for name, n in counts.items():
         print(f"{name:24s} {n:4d} rows")
