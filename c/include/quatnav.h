@@ -163,6 +163,28 @@ qn_eulerf qn_quat_to_eulerf(qn_quatf q, qn_euler_seq seq);
 qn_quat qn_euler_to_quat(qn_euler angles, qn_euler_seq seq);
 qn_quatf qn_euler_to_quatf(qn_eulerf angles, qn_euler_seq seq);
 
+/* DCM to the Euler angles of seq, directly: the angles with
+ * qn_euler_to_dcm(result, seq) == C, ranges and gimbal-lock rule as
+ * qn_quat_to_euler (at exact lock, the two entries of C beside the middle
+ * angle's cosine, or sine for proper Euler, exactly 0: third = 0), so
+ * qn_dcm_to_euler(qn_quat_to_dcm(q), seq) == qn_quat_to_euler(q, seq) to
+ * rounding away from the lock. Near the lock it stays backward stable, as
+ * qn_dcm_to_ypr: qn_euler_to_dcm(result, seq) reproduces C to rounding. C is
+ * taken as given (not orthonormalized: for a drifted matrix, the angles of
+ * qn_dcm_to_quat_nearest); NaN for an invalid C or seq. For ZYX equal to
+ * qn_dcm_to_ypr bit for bit (the same code). */
+qn_euler qn_dcm_to_euler(qn_dcm C, qn_euler_seq seq);
+qn_eulerf qn_dcm_to_eulerf(qn_dcmf C, qn_euler_seq seq);
+
+/* Euler angles [rad] of seq to DCM: C = Rc(t3) Rb(t2) Ra(t1) for the intrinsic
+ * "ABC" with the elementary rotations of qn_ypr_to_dcm (R1, R2, R3 about x, y,
+ * z), and C = Ra(t1) Rb(t2) Rc(t3) for the extrinsic "abc"; equal to
+ * qn_quat_to_dcm(qn_euler_to_quat(angles, seq)) to rounding, and for ZYX to
+ * qn_ypr_to_dcm bit for bit. Any finite angles; a non-finite angle or an invalid
+ * seq gives an all-NaN matrix. */
+qn_dcm qn_euler_to_dcm(qn_euler angles, qn_euler_seq seq);
+qn_dcmf qn_euler_to_dcmf(qn_eulerf angles, qn_euler_seq seq);
+
 /* 1 when the second angle of seq is within tol [rad] of a gimbal-lock value
  * (+-pi/2 Tait-Bryan, 0 or pi proper Euler), else 0. The distance is
  * 2 atan2(min(|Z1|, |Z2|), max(|Z1|, |Z2|)) of the two complex terms of the
@@ -340,6 +362,11 @@ void qn_quat_to_euler_n(const qn_quat *q, qn_euler_seq seq, qn_euler *angles, si
 void qn_quat_to_euler_nf(const qn_quatf *q, qn_euler_seq seq, qn_eulerf *angles, size_t n);
 void qn_euler_to_quat_n(const qn_euler *angles, qn_euler_seq seq, qn_quat *q, size_t n);
 void qn_euler_to_quat_nf(const qn_eulerf *angles, qn_euler_seq seq, qn_quatf *q, size_t n);
+/* DCMs to the Euler angles of seq and back: the single-value functions in a loop */
+void qn_dcm_to_euler_n(const qn_dcm *C, qn_euler_seq seq, qn_euler *angles, size_t n);
+void qn_dcm_to_euler_nf(const qn_dcmf *C, qn_euler_seq seq, qn_eulerf *angles, size_t n);
+void qn_euler_to_dcm_n(const qn_euler *angles, qn_euler_seq seq, qn_dcm *C, size_t n);
+void qn_euler_to_dcm_nf(const qn_eulerf *angles, qn_euler_seq seq, qn_dcmf *C, size_t n);
 void qn_normalize_canonical_n(const qn_quat *q, qn_quat *out, size_t n);
 void qn_normalize_canonical_nf(const qn_quatf *q, qn_quatf *out, size_t n);
 void qn_quat_rate_n(const qn_quat *q, const qn_vec3 *omega_body, qn_quat *qdot, size_t n);

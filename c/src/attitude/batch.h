@@ -77,8 +77,10 @@
             out[i] = QN_S(qn_##NAME)(a[i], b[i], c[i]);                                        \
     }
 
-/* one input, one output, an Euler sequence: the kernels take its intrinsic axes */
-#define QN_BATCH_SEQ(NAME, IN_T, OUT_T, NAN_OUT)                                              \
+/* one input, one output, an Euler sequence: the kernels take its intrinsic axes (RUN is
+ * QN_BATCH_RUN, or QN_NO_KERNELS for a function that has none) */
+#define QN_NO_KERNELS(name, args)
+#define QN_BATCH_SEQ(NAME, IN_T, OUT_T, NAN_OUT, RUN)                                         \
     void QN_S(qn_##NAME##_n)(const IN_T *in, qn_euler_seq seq, OUT_T *out, size_t n)           \
     {                                                                                          \
         size_t i;                                                                              \
@@ -88,7 +90,7 @@
                 out[i] = NAN_OUT;                                                              \
             return;                                                                            \
         }                                                                                      \
-        QN_BATCH_RUN(NAME##_n, (QN_IN(in), ax[0], ax[1], ax[2], seq.extrinsic, QN_OUT(out), n)) \
+        RUN(NAME##_n, (QN_IN(in), ax[0], ax[1], ax[2], seq.extrinsic, QN_OUT(out), n))         \
         for (i = 0; i < n; i++)                                                                \
             out[i] = QN_S(qn_##NAME)(in[i], seq);                                              \
     }
@@ -101,8 +103,10 @@ QN_BATCH1(normalize, QN_QUAT, QN_QUAT)
 QN_BATCH1(conjugate, QN_QUAT, QN_QUAT)
 QN_BATCH1(ypr_to_dcm, QN_YPR, QN_DCM)
 QN_BATCH1(dcm_to_ypr, QN_DCM, QN_YPR)
-QN_BATCH_SEQ(quat_to_euler, QN_QUAT, QN_EULER, QN_S(nan_euler))
-QN_BATCH_SEQ(euler_to_quat, QN_EULER, QN_QUAT, QN_S(nan_quat))
+QN_BATCH_SEQ(quat_to_euler, QN_QUAT, QN_EULER, QN_S(nan_euler), QN_BATCH_RUN)
+QN_BATCH_SEQ(euler_to_quat, QN_EULER, QN_QUAT, QN_S(nan_quat), QN_BATCH_RUN)
+QN_BATCH_SEQ(dcm_to_euler, QN_DCM, QN_EULER, QN_S(nan_euler), QN_NO_KERNELS)
+QN_BATCH_SEQ(euler_to_dcm, QN_EULER, QN_DCM, QN_S(nan_dcm)(), QN_NO_KERNELS)
 QN_BATCH2(multiply, QN_QUAT, QN_QUAT, QN_QUAT)
 QN_BATCH2(to_body, QN_QUAT, QN_VEC3, QN_VEC3)
 QN_BATCH2(to_ref, QN_QUAT, QN_VEC3, QN_VEC3)
@@ -130,3 +134,4 @@ QN_BATCH3(propagate_rk4, QN_QUAT, QN_VEC3, QN_REAL, QN_QUAT)
 #undef QN_BATCH1_2
 #undef QN_BATCH3
 #undef QN_BATCH_SEQ
+#undef QN_NO_KERNELS

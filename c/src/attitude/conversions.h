@@ -1,7 +1,7 @@
 /*
- * conversions.h — quaternions to and from axis-angle, DCMs (AN002 §3), 3-2-1
- * angles by DCM, MRPs and Gibbs vectors, the nearest rotation to a matrix, and
- * AN002 §5's quaternion rate (included by attitude.c once per precision, after
+ * conversions.h — quaternions to and from axis-angle, DCMs (AN002 §3), MRPs
+ * and Gibbs vectors, the nearest rotation to a matrix, and AN002 §5's
+ * quaternion rate (included by attitude.c once per precision, after
  * common.h). Not a public header.
  */
 
@@ -293,64 +293,6 @@ QN_QUAT QN_S(qn_dcm_to_quat_nearest)(QN_DCM C)
     if (!QN_S(dcm_valid)(&C))
         return QN_S(nan_quat);
     return QN_S(davenport)(C.m);
-}
-
-QN_DCM QN_S(qn_ypr_to_dcm)(QN_YPR ypr)
-{
-    QN_DCM C;
-    QN_REAL cy, sy, cp, sp, cr, sr;
-    /* row 0 lacks roll and C02 lacks yaw: a non-finite angle must not leave them finite */
-    if (!(isfinite(ypr.yaw) && isfinite(ypr.pitch) && isfinite(ypr.roll)))
-        return QN_S(nan_dcm)();
-    QN_S(qn_sincos)(ypr.yaw, &sy, &cy);
-    QN_S(qn_sincos)(ypr.pitch, &sp, &cp);
-    QN_S(qn_sincos)(ypr.roll, &sr, &cr);
-    C.m[0][0] = cp * cy;
-    C.m[0][1] = cp * sy;
-    C.m[0][2] = -sp;
-    C.m[1][0] = sr * sp * cy - cr * sy;
-    C.m[1][1] = sr * sp * sy + cr * cy;
-    C.m[1][2] = sr * cp;
-    C.m[2][0] = cr * sp * cy + sr * sy;
-    C.m[2][1] = cr * sp * sy - sr * cy;
-    C.m[2][2] = cr * cp;
-    return C;
-}
-
-/*
- * DCM to 3-2-1 angles. Row 0 of C is cos(pitch) [cos yaw, sin yaw] and
- * -sin(pitch), which gives pitch and yaw. For roll, rows 1 and 2 contain
- *     (C11 + C20) + i(C10 - C21) = (1 + sin pitch) e^{i(roll - yaw)}
- *     (C11 - C20) - i(C10 + C21) = (1 - sin pitch) e^{i(roll + yaw)}
- * of which the one on the side of the pitch has modulus >= 1 and so a
- * well-conditioned argument; multiplied by e^{+-i yaw} (row 0) it gives roll in
- * one atan2. Near the lock yaw and roll are then individually as uncertain as
- * C makes them, but roll -+ yaw is exact, so ypr_to_dcm(result) reproduces C.
- */
-QN_YPR QN_S(qn_dcm_to_ypr)(QN_DCM C)
-{
-    QN_REAL(*m)[3] = C.m; /* C is a copy: no const, no casts */
-    QN_YPR r;
-    QN_REAL re, im;
-    if (!QN_S(dcm_valid)(&C))
-        return QN_S(nan_ypr);
-    r.pitch = QN_S(qn_atan2)(-m[0][2], QN_M(sqrt)(m[0][0] * m[0][0] + m[0][1] * m[0][1]));
-    if (m[0][0] == 0 && m[0][1] == 0) { /* exact lock: C = R2(+-90) R3(yaw) */
-        r.roll = 0;
-        r.yaw = QN_S(arg)(-m[1][0], m[1][1]);
-        return r;
-    }
-    r.yaw = QN_S(arg)(m[0][1], m[0][0]);
-    if (m[0][2] <= 0) {
-        re = m[1][1] + m[2][0];
-        im = m[1][0] - m[2][1];
-        r.roll = QN_S(arg)(re * m[0][1] + im * m[0][0], re * m[0][0] - im * m[0][1]);
-    } else {
-        re = m[1][1] - m[2][0];
-        im = -(m[1][0] + m[2][1]);
-        r.roll = QN_S(arg)(im * m[0][0] - re * m[0][1], re * m[0][0] + im * m[0][1]);
-    }
-    return r;
 }
 
 QN_QUAT QN_S(qn_quat_rate)(QN_QUAT q, QN_VEC3 omega_body)

@@ -1,8 +1,8 @@
 /*
- * euler.h — quaternions to Euler angles of any of the 24 sequences and back,
- * and the gimbal-lock test; yaw, pitch, roll (3-2-1) as the intrinsic z-y-x
- * (included by attitude.c once per precision, after common.h). Not a public
- * header.
+ * euler.h — quaternions and DCMs to Euler angles of any of the 24 sequences
+ * and back, and the gimbal-lock test; yaw, pitch, roll (3-2-1) as the
+ * intrinsic z-y-x (included by attitude.c once per precision, after common.h).
+ * Not a public header.
  */
 
 /*
@@ -217,4 +217,187 @@ int QN_S(qn_gimbal_locked)(QN_QUAT q, qn_euler_seq seq, QN_REAL tol)
     z1 = QN_M(hypot)(z[0], z[1]);
     z2 = QN_M(hypot)(z[2], z[3]);
     return 2 * QN_S(qn_atan2)(QN_M(fmin)(z1, z2), QN_M(fmax)(z1, z2)) <= tol;
+}
+
+/*
+ * DCMs to Euler angles and back, directly: through the quaternion, the angles
+ * near the lock would lose the conditioning that the entries of C give them.
+ * A permutation argument (as Bernardes & Viollet 2022 use for quaternions)
+ * maps every intrinsic sequence i-j-k onto 3-2-1 (z-y-x, Tait-Bryan) or 3-2-3
+ * (z-y-z, proper Euler): with m the axis that is neither i nor j and P the
+ * permutation matrix with P e_z = e_i, P e_y = e_j, P e_x = e_m, the matrix
+ * M = P^T C P, M[a][b] = C[p[a]][p[b]] with p = {m, j, i}, is the DCM of the
+ * canonical sequence for the same angles when det P = +1 ((i, j, m) not
+ * cyclic, as z-y-x) and for the negated angles when det P = -1 (flip), since
+ * P^T R_{P a}(t) P = R_a(det(P) t) for the elementary rotations of quatnav.h.
+ * A negated Tait-Bryan triple is still in range, so the sine terms change sign;
+ * for proper Euler -(a, b, g) is the rotation (pi - a, b, pi - g) with the
+ * middle angle in [0, pi], so the cosine terms do.
+ *
+ * 3-2-1 (qn_ypr_to_dcm): row 0 of M is cos b [cos a, sin a] and -sin b, which
+ * gives b and a; rows 1 and 2 contain
+ *     (M11 + M20) + i(M10 - M21) = (1 + sin b) e^{i(g - a)}
+ *     (M11 - M20) - i(M10 + M21) = (1 - sin b) e^{i(g + a)}
+ * 3-2-3: M = [[cg cb ca - sg sa, cg cb sa + sg ca, -cg sb],
+ *             [-sg cb ca - cg sa, cg ca - sg cb sa, sg sb],
+ *             [sb ca, sb sa, cb]]; row 2 gives b and a, and the upper block
+ *     (M11 + M00) + i(M01 - M10) = (1 + cos b) e^{i(a + g)}
+ *     (M11 - M00) - i(M01 + M10) = (1 - cos b) e^{i(a - g)}.
+ * Of each pair the one on the side of b has modulus >= 1 and so a
+ * well-conditioned argument; multiplied by e^{-+ia} (from row 0 or row 2) it
+ * gives g in one atan2. Near the lock a and g are then individually as
+ * uncertain as C makes them, but g -+ a is exact, so the DCM of the result
+ * reproduces C to rounding. At the exact lock (the two entries beside cos b,
+ * or sin b, exactly 0) row 1 holds the whole heading: it goes into the first
+ * angle, or with zero_first into the third (as euler_of_quat).
+ */
+#define M(a, b) c[p[a]][p[b]]
+
+/* The angles t[0..2] of the intrinsic sequence i-j-k of C; 0 for an invalid C. */
+static inline int QN_S(euler_of_dcm)(QN_DCM C, int i, int j, int k, int zero_first, QN_REAL t[3])
+{
+    const int p[3] = {3 - i - j, j, i}, flip = (j - i + 3) % 3 == 1;
+    QN_REAL(*c)[3] = C.m; /* C is a copy: no const, no casts */
+    QN_REAL re, im, x, y, lock;
+    if (!QN_S(dcm_valid)(&C))
+        return 0;
+    if (i != k) {
+        t[1] = QN_S(qn_atan2)(flip ? M(0, 2) : -M(0, 2),
+                              QN_M(sqrt)(M(0, 0) * M(0, 0) + M(0, 1) * M(0, 1)));
+        if (M(0, 0) == 0 && M(0, 1) == 0) { /* M = R1(g) R2(+-pi/2) R3(a): row 1 has g -+ a */
+            im = zero_first && M(0, 2) <= 0 ? M(1, 0) : -M(1, 0);
+            lock = QN_S(arg)(flip ? -im : im, M(1, 1));
+        } else {
+            t[0] = QN_S(arg)(flip ? -M(0, 1) : M(0, 1), M(0, 0));
+            if (M(0, 2) <= 0) {
+                re = M(1, 1) + M(2, 0);
+                im = M(1, 0) - M(2, 1);
+                y = re * M(0, 1) + im * M(0, 0);
+                x = re * M(0, 0) - im * M(0, 1);
+            } else {
+                re = M(1, 1) - M(2, 0);
+                im = -(M(1, 0) + M(2, 1));
+                y = im * M(0, 0) - re * M(0, 1);
+                x = re * M(0, 0) + im * M(0, 1);
+            }
+            t[2] = QN_S(arg)(flip ? -y : y, x);
+            return 1;
+        }
+    } else {
+        t[1] = QN_S(qn_atan2)(QN_M(sqrt)(M(2, 0) * M(2, 0) + M(2, 1) * M(2, 1)), M(2, 2));
+        if (M(2, 0) == 0 && M(2, 1) == 0) { /* M = R3(a +- g) up to signs: row 1 */
+            im = zero_first && M(2, 2) < 0 ? M(1, 0) : -M(1, 0);
+            lock = QN_S(arg)(flip ? -im : im, M(1, 1));
+        } else {
+            t[0] = QN_S(arg)(M(2, 1), flip ? -M(2, 0) : M(2, 0));
+            if (M(2, 2) >= 0) { /* g = arg of (1 + cos b) e^{i(a + g)} e^{-ia} */
+                re = M(1, 1) + M(0, 0);
+                im = M(0, 1) - M(1, 0);
+                y = im * M(2, 0) - re * M(2, 1);
+                x = re * M(2, 0) + im * M(2, 1);
+            } else { /* g = arg of e^{ia} conj((1 - cos b) e^{i(a - g)}) */
+                re = M(1, 1) - M(0, 0);
+                im = -(M(0, 1) + M(1, 0));
+                y = M(2, 1) * re - M(2, 0) * im;
+                x = M(2, 0) * re + M(2, 1) * im;
+            }
+            t[2] = QN_S(arg)(y, flip ? -x : x);
+            return 1;
+        }
+    }
+    t[0] = zero_first ? 0 : lock;
+    t[2] = zero_first ? lock : 0;
+    return 1;
+}
+
+/* The DCM of the angles t[0..2] of the intrinsic sequence i-j-k,
+ * C = Rk(t2) Rj(t1) Ri(t0), as the canonical M above. */
+static inline QN_DCM QN_S(dcm_of_euler)(const QN_REAL t[3], int i, int j, int k)
+{
+    const int p[3] = {3 - i - j, j, i}, flip = (j - i + 3) % 3 == 1;
+    QN_DCM C;
+    QN_REAL(*c)[3] = C.m;
+    QN_REAL ca, sa, cb, sb, cg, sg;
+    /* row 0 of 3-2-1 lacks g and M02 lacks a: a non-finite angle must not leave them finite */
+    if (!(isfinite(t[0]) && isfinite(t[1]) && isfinite(t[2])))
+        return QN_S(nan_dcm)();
+    QN_S(qn_sincos)(t[0], &sa, &ca);
+    QN_S(qn_sincos)(t[1], &sb, &cb);
+    QN_S(qn_sincos)(t[2], &sg, &cg);
+    if (flip) {
+        sa = -sa;
+        sb = -sb;
+        sg = -sg;
+    }
+    if (i != k) {
+        M(0, 0) = cb * ca;
+        M(0, 1) = cb * sa;
+        M(0, 2) = -sb;
+        M(1, 0) = sg * sb * ca - cg * sa;
+        M(1, 1) = sg * sb * sa + cg * ca;
+        M(1, 2) = sg * cb;
+        M(2, 0) = cg * sb * ca + sg * sa;
+        M(2, 1) = cg * sb * sa - sg * ca;
+        M(2, 2) = cg * cb;
+    } else {
+        M(0, 0) = cg * cb * ca - sg * sa;
+        M(0, 1) = cg * cb * sa + sg * ca;
+        M(0, 2) = -(cg * sb);
+        M(1, 0) = -(sg * cb * ca) - cg * sa;
+        M(1, 1) = cg * ca - sg * cb * sa;
+        M(1, 2) = sg * sb;
+        M(2, 0) = sb * ca;
+        M(2, 1) = sb * sa;
+        M(2, 2) = cb;
+    }
+    return C;
+}
+#undef M
+
+/* 3-2-1 is the intrinsic z-y-x, as for quaternions: the same code as
+ * qn_dcm_to_euler(C, "ZYX") and qn_euler_to_dcm(ypr, "ZYX"), so the same bits. */
+QN_DCM QN_S(qn_ypr_to_dcm)(QN_YPR ypr)
+{
+    const QN_REAL t[3] = {ypr.yaw, ypr.pitch, ypr.roll};
+    return QN_S(dcm_of_euler)(t, 2, 1, 0);
+}
+
+QN_YPR QN_S(qn_dcm_to_ypr)(QN_DCM C)
+{
+    QN_YPR r;
+    QN_REAL t[3];
+    if (!QN_S(euler_of_dcm)(C, 2, 1, 0, 0, t))
+        return QN_S(nan_ypr);
+    r.yaw = t[0];
+    r.pitch = t[1];
+    r.roll = t[2];
+    return r;
+}
+
+/* Any sequence, as qn_quat_to_euler and qn_euler_to_quat: an extrinsic one is the
+ * reversed intrinsic one with the angles reversed, and its own third angle is the
+ * one set to 0 at the lock. */
+QN_EULER QN_S(qn_dcm_to_euler)(QN_DCM C, qn_euler_seq seq)
+{
+    QN_EULER r;
+    QN_REAL t[3];
+    int ax[3];
+    if (!qn_seq_intrinsic(seq, ax) ||
+        !QN_S(euler_of_dcm)(C, ax[0], ax[1], ax[2], seq.extrinsic, t))
+        return QN_S(nan_euler);
+    r.first = t[seq.extrinsic ? 2 : 0];
+    r.second = t[1];
+    r.third = t[seq.extrinsic ? 0 : 2];
+    return r;
+}
+
+QN_DCM QN_S(qn_euler_to_dcm)(QN_EULER angles, qn_euler_seq seq)
+{
+    int ax[3];
+    const int ext = seq.extrinsic;
+    const QN_REAL t[3] = {ext ? angles.third : angles.first, angles.second,
+                          ext ? angles.first : angles.third};
+    if (!qn_seq_intrinsic(seq, ax))
+        return QN_S(nan_dcm)();
+    return QN_S(dcm_of_euler)(t, ax[0], ax[1], ax[2]);
 }
