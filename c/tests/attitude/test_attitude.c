@@ -33,6 +33,7 @@ static long random_inputs = 1000000;
 #define FD_H 1e-6
 #define FD_TOL 1e-8
 #include "test_attitude_impl.h"
+#include "test_euler_dcm.h"
 #include "test_scalar_batch.h"
 #undef QN_REAL
 #undef QN_S
@@ -54,6 +55,7 @@ static long random_inputs = 1000000;
 #define FD_H 1e-2
 #define FD_TOL 1e-2
 #include "test_attitude_impl.h"
+#include "test_euler_dcm.h"
 #include "test_scalar_batch.h"
 
 /* ---- reference data: "label in... out..." per line, '#' comments ---- */
@@ -416,6 +418,8 @@ int main(int argc, char **argv)
     }
     test_all();
     test_allf();
+    test_euler_dcm();
+    test_euler_dcmf();
     test_coning();
     test_scalar_batch(argc > 1 ? argv[1] : NULL);
     test_scalar_batchf(argc > 1 ? argv[1] : NULL);
