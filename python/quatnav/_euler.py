@@ -1,4 +1,5 @@
-"""Other parameterizations: Euler angles of every sequence, MRP and Gibbs vectors.
+"""Other parameterizations: Euler angles of every sequence (of quaternions and of DCMs),
+MRP and Gibbs vectors.
 
 Thin wrappers over the C core's generalized ufuncs (same rules as the other
 conversions: leading axes broadcast, float32 stays float32, ``out=``, NaN for
@@ -17,6 +18,8 @@ from . import _ext
 from ._api import gufunc, to_radians
 
 __all__ = [
+    "dcm_to_euler",
+    "euler_to_dcm",
     "euler_to_quat",
     "gibbs_to_quat",
     "gimbal_locked",
@@ -167,6 +170,149 @@ def euler_to_quat(
     array([0.        , 0.        , 0.70710678, 0.70710678])
     """
     core = _ext.euler_to_quat_degrees if degrees else _ext.euler_to_quat
+    return _for_seq(core, seq)(angles, out=out)
+
+
+@gufunc(_ext.dcm_to_euler["XYZ"])
+def dcm_to_euler(C: ArrayLike, seq: str, degrees: bool = False, out: Array | None = None) -> Array:
+    """Euler angles of a direction cosine matrix for any of the 24 rotation sequences.
+
+    Parameters
+    ----------
+    C : array_like, shape (..., 3, 3)
+        DCM mapping reference-frame (NED) vectors to body-frame vectors,
+        ``v_body = C @ v_ref``.
+    seq : str
+        As in `quat_to_euler`: upper case intrinsic (``"ZYX"``), lower case
+        extrinsic (``"xyz"``), Tait-Bryan or proper Euler (``"ZXZ"``).
+    degrees : bool, default False
+        Return degrees instead of radians.
+    out : ndarray, shape (..., 3), optional
+        Where to write the result.
+
+    Returns
+    -------
+    angles : ndarray, shape (..., 3)
+        The three angles in the order of ``seq``, with the ranges of
+        `quat_to_euler`: first and third in (-pi, pi], second in [-pi/2, pi/2]
+        (Tait-Bryan) or [0, pi] (proper Euler). NaN for a matrix with a non-finite
+        entry or ``det(C) <= 0``.
+
+    Raises
+    ------
+    ValueError
+        If ``seq`` is not one of the 24 sequences.
+
+    Notes
+    -----
+    Defined by ``euler_to_dcm(angles, seq) == C``, computed from the entries of C
+    directly, not through the quaternion (whose rounding would cost the angles
+    near gimbal lock the conditioning the entries give them).
+    ``dcm_to_euler(quat_to_dcm(q), seq)`` is ``quat_to_euler(q, seq)`` to rounding
+    away from the lock; ``dcm_to_euler(C, "ZYX")`` is `dcm_to_ypr`, bit for bit
+    (the same C code). Equal to scipy's ``Rotation.from_matrix(C.T).as_euler(seq)``
+    (scipy's matrix maps body to reference, the transpose of quatnav's).
+
+    Every sequence is mapped onto 3-2-1 or 3-2-3 by relabelling the axes (a
+    permutation matrix P with ``P.T @ C @ P`` the DCM of the same angles, or of
+    the negated ones when P is a reflection), and each of the two is solved as
+    `dcm_to_ypr` does: the middle and first angle from one row, the third from
+    the sum or difference term of the other rows that is well-conditioned on the
+    side of the middle angle. Near the lock the first and third angles are then
+    individually as uncertain as C makes them, but the result stays backward
+    stable: ``euler_to_dcm(dcm_to_euler(C, seq), seq)`` reproduces C to rounding.
+    At exact gimbal lock (the two entries beside the middle angle's cosine, or
+    sine for proper Euler, exactly 0) the third angle is 0 and the whole rotation
+    is in the first, as in `quat_to_euler`.
+
+    C is taken as given, not orthonormalized: any positive multiple of a rotation
+    gives that rotation's angles, and a drifted matrix gives angles from its
+    entries as `dcm_to_ypr` does. For the angles of the nearest rotation use
+    ``quat_to_euler(dcm_to_quat(C, orthonormalize=True), seq)``.
+
+    References
+    ----------
+    .. [1] E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: a
+       direct, general and computationally efficient method", PLoS ONE 17(11), 2022
+       (the reduction of every sequence to two cases by relabelling the axes).
+
+    Examples
+    --------
+    >>> import quatnav as qn
+    >>> C = qn.euler_to_dcm([30, 10, -5], "ZXZ", degrees=True)
+    >>> qn.dcm_to_euler(C, "ZXZ", degrees=True).round(9)
+    array([30., 10., -5.])
+
+    Pitch 90 degrees as rounded (``cos`` of it is 6e-17, not 0) is one rounding from
+    the lock, where the angles are still those the matrix was made of; at the lock
+    itself (``C[0, 0] == C[0, 1] == 0``) only yaw - roll is defined, which goes into
+    yaw:
+
+    >>> C = qn.ypr_to_dcm([30, 90, 10], degrees=True)
+    >>> qn.dcm_to_euler(C, "ZYX", degrees=True).round(6)
+    array([30., 90., 10.])
+    >>> C[0, :2] = 0.0
+    >>> qn.dcm_to_euler(C, "ZYX", degrees=True).round(6)
+    array([20., 90.,  0.])
+    """
+    core = _ext.dcm_to_euler_degrees if degrees else _ext.dcm_to_euler
+    return _for_seq(core, seq)(C, out=out)
+
+
+@gufunc(_ext.euler_to_dcm["XYZ"])
+def euler_to_dcm(
+    angles: ArrayLike, seq: str, degrees: bool = False, out: Array | None = None
+) -> Array:
+    """Direction cosine matrix of Euler angles of any of the 24 rotation sequences.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        The three angles in the order of ``seq``, in radians (degrees with
+        ``degrees=True``); any finite values, not only the principal ranges.
+    seq : str
+        As in `quat_to_euler`: ``"ZYX"`` intrinsic, ``"xyz"`` extrinsic, ...
+    degrees : bool, default False
+        The angles are in degrees.
+    out : ndarray, shape (..., 3, 3), optional
+        Where to write the result.
+
+    Returns
+    -------
+    C : ndarray, shape (..., 3, 3)
+        DCM mapping reference-frame (NED) vectors to body-frame vectors,
+        ``v_body = C @ v_ref``. NaN for a non-finite angle.
+
+    Raises
+    ------
+    ValueError
+        If ``seq`` is not one of the 24 sequences.
+
+    Notes
+    -----
+    With ``R1, R2, R3`` the frame rotations about x, y, z of `ypr_to_dcm`, an
+    intrinsic ``seq = "ABC"`` gives ``C = RC(angles[2]) @ RB(angles[1]) @
+    RA(angles[0])`` and an extrinsic ``"abc"`` gives ``C = Ra(angles[0]) @
+    Rb(angles[1]) @ Rc(angles[2])``: ``quat_to_dcm(euler_to_quat(angles, seq))``
+    to rounding, and scipy's ``Rotation.from_euler(seq, angles).as_matrix().T``.
+    ``euler_to_dcm(ypr, "ZYX")`` is `ypr_to_dcm`, bit for bit. The inverse is
+    `dcm_to_euler`.
+
+    Examples
+    --------
+    Yaw 90 degrees: north (x of NED) is on the body's -y axis.
+
+    >>> import quatnav as qn
+    >>> qn.euler_to_dcm([90, 0, 0], "ZYX", degrees=True).round(12) + 0.0
+    array([[ 0.,  1.,  0.],
+           [-1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    >>> qn.euler_to_dcm([0, 0, 90], "xyz", degrees=True).round(12) + 0.0
+    array([[ 0.,  1.,  0.],
+           [-1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    core = _ext.euler_to_dcm_degrees if degrees else _ext.euler_to_dcm
     return _for_seq(core, seq)(angles, out=out)
 
 

@@ -596,6 +596,13 @@ BATCH_1_1(gibbs_to_quat, qn_gibbs_to_quat_n, vec3, quat)
 BATCH_1_1(quat_to_euler, quat_to_euler_seq_n, quat, euler)
 BATCH_1_1(euler_to_quat, euler_to_quat_seq_n, euler, quat)
 LOOP_2_1(gimbal_locked, gimbal_locked_seq, quat, real, bool)
+/* DCM and Euler angles of any sequence, directly */
+#define dcm_to_euler_seq_n(C, a, n) qn_dcm_to_euler_n(C, BATCH_SEQ, a, n)
+#define dcm_to_euler_seq_nf(C, a, n) qn_dcm_to_euler_nf(C, BATCH_SEQ, a, n)
+#define euler_to_dcm_seq_n(a, C, n) qn_euler_to_dcm_n(a, BATCH_SEQ, C, n)
+#define euler_to_dcm_seq_nf(a, C, n) qn_euler_to_dcm_nf(a, BATCH_SEQ, C, n)
+BATCH_1_1(dcm_to_euler, dcm_to_euler_seq_n, dcm, euler)
+BATCH_1_1(euler_to_dcm, euler_to_dcm_seq_n, euler, dcm)
 
 /* float loop first: numpy picks the first loop the inputs cast to safely */
 #define LOOPS(NAME) {NAME##_f, NAME##_d}
@@ -662,6 +669,9 @@ static gufunc_spec seq_specs[] = {
     {"euler_to_quat", LOOPS(euler_to_quat), TYPES2, 1, 1, "(3)->(4)", 1u << 0},
     {"gimbal_locked", LOOPS(gimbal_locked),
      {NPY_FLOAT, NPY_FLOAT, NPY_BOOL, NPY_DOUBLE, NPY_DOUBLE, NPY_BOOL}, 2, 1, "(4),()->()", 0},
+    /* DCM and Euler angles of any sequence, directly */
+    {"dcm_to_euler", LOOPS(dcm_to_euler), TYPES2, 1, 1, "(3,3)->(3)", 1u << 1},
+    {"euler_to_dcm", LOOPS(euler_to_dcm), TYPES2, 1, 1, "(3)->(3,3)", 1u << 0},
 };
 
 static void *no_data[2] = {NULL, NULL};
