@@ -172,6 +172,9 @@ KEYWORDS: dict[str, list[dict[str, Any]]] = {
     "quat_to_euler": [{"seq": "ZYX"}, {"seq": "xzx", "degrees": True}],
     "euler_to_quat": [{"seq": "XYZ"}, {"seq": "zyz", "degrees": True}],
     "gimbal_locked": [{"seq": "ZYX", "tol": 0.3}, {"seq": "zxz", "tol": 20.0, "degrees": True}],
+    # DCM and Euler angles of any sequence
+    "dcm_to_euler": [{"seq": "ZYX"}, {"seq": "yxy", "degrees": True}],
+    "euler_to_dcm": [{"seq": "xyz"}, {"seq": "ZXZ", "degrees": True}],
 }
 
 

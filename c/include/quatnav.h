@@ -165,8 +165,9 @@ qn_quatf qn_euler_to_quatf(qn_eulerf angles, qn_euler_seq seq);
 
 /* DCM to the Euler angles of seq, directly: the angles with
  * qn_euler_to_dcm(result, seq) == C, ranges and gimbal-lock rule as
- * qn_quat_to_euler (at exact lock, the two entries of C beside the middle
- * angle's cosine, or sine for proper Euler, exactly 0: third = 0), so
+ * qn_quat_to_euler (exact lock: in the row of C that holds the middle angle's
+ * sine, or cosine for proper Euler, the two other entries exactly 0; then
+ * third = 0), so
  * qn_dcm_to_euler(qn_quat_to_dcm(q), seq) == qn_quat_to_euler(q, seq) to
  * rounding away from the lock. Near the lock it stays backward stable, as
  * qn_dcm_to_ypr: qn_euler_to_dcm(result, seq) reproduces C to rounding. C is

@@ -221,9 +221,9 @@ def dcm_to_euler(C: ArrayLike, seq: str, degrees: bool = False, out: Array | Non
     side of the middle angle. Near the lock the first and third angles are then
     individually as uncertain as C makes them, but the result stays backward
     stable: ``euler_to_dcm(dcm_to_euler(C, seq), seq)`` reproduces C to rounding.
-    At exact gimbal lock (the two entries beside the middle angle's cosine, or
-    sine for proper Euler, exactly 0) the third angle is 0 and the whole rotation
-    is in the first, as in `quat_to_euler`.
+    At exact gimbal lock (in the row of C that holds the middle angle's sine, or
+    cosine for proper Euler, the two other entries exactly 0) the third angle is 0
+    and the whole rotation is in the first, as in `quat_to_euler`.
 
     C is taken as given, not orthonormalized: any positive multiple of a rotation
     gives that rotation's angles, and a drifted matrix gives angles from its

@@ -247,9 +247,10 @@ int QN_S(qn_gimbal_locked)(QN_QUAT q, qn_euler_seq seq, QN_REAL tol)
  * well-conditioned argument; multiplied by e^{-+ia} (from row 0 or row 2) it
  * gives g in one atan2. Near the lock a and g are then individually as
  * uncertain as C makes them, but g -+ a is exact, so the DCM of the result
- * reproduces C to rounding. At the exact lock (the two entries beside cos b,
- * or sin b, exactly 0) row 1 holds the whole heading: it goes into the first
- * angle, or with zero_first into the third (as euler_of_quat).
+ * reproduces C to rounding. At the exact lock (the two entries that are
+ * multiples of cos b in row 0, or of sin b in row 2, exactly 0) row 1 holds
+ * the whole heading: it goes into the first angle, or with zero_first into
+ * the third (as euler_of_quat).
  */
 #define M(a, b) c[p[a]][p[b]]
 
