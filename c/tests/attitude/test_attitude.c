@@ -60,7 +60,7 @@ static long random_inputs = 1000000;
 
 /* ---- reference data: "label in... out..." per line, '#' comments ---- */
 
-enum kind { ANGLES3, QUAT4, DCM9, AXIS_ANGLE4, RATE4, EULER3, LOCK, ABS, REL };
+enum kind { ANGLES3, QUAT4, DCM9, AXIS_ANGLE4, RATE4, EULER3, LOCK, ABS, REL, EULER_BACK };
 
 typedef struct {
     const char *file;
@@ -147,6 +147,10 @@ ADAPT(r_euler_to_quat, put_quat(qn_euler_to_quat((qn_euler){in[4], in[5], in[6]}
         out[1] = d > 0 ? (T)FN(Q(QT, in + 4), SEQ(in), d * (1 - (T)REL)) : 0;                  \
         out[2] = (T)FN(Q(QT, in + 4), SEQ(in), 0);                                             \
     } while (0)
+ADAPT(r_dcm_to_euler, put_euler(qn_dcm_to_euler(get_dcm(in + 4), seq_of(in)), out),
+      put_eulerf(qn_dcm_to_eulerf(get_dcmf(in + 4), seq_off(in)), out))
+ADAPT(r_euler_to_dcm, put_dcm(qn_euler_to_dcm((qn_euler){in[4], in[5], in[6]}, seq_of(in)), out),
+      put_dcmf(qn_euler_to_dcmf((qn_eulerf){in[4], in[5], in[6]}, seq_off(in)), out))
 ADAPT(r_gimbal_locked, LOCK_AT(qn_gimbal_locked, double, qn_quat, seq_of, 1e-12),
       LOCK_AT(qn_gimbal_lockedf, float, qn_quatf, seq_off, 1e-5))
 ADAPT(r_quat_to_mrp, put_vec3(qn_quat_to_mrp(Q(qn_quat, in)), out),
@@ -213,6 +217,8 @@ static const ref_spec refs[] = {
     {"mrp_to_quat", 3, 4, ABS, 0, r_mrp_to_quat, r_mrp_to_quatf},
     {"quat_to_gibbs", 4, 3, REL, 0, r_quat_to_gibbs, r_quat_to_gibbsf},
     {"gibbs_to_quat", 3, 4, ABS, 0, r_gibbs_to_quat, r_gibbs_to_quatf},
+    {"euler_dcm", 13, 3, EULER_BACK, 1, r_dcm_to_euler, r_dcm_to_eulerf},
+    {"euler_dcm_matrix", 7, 9, DCM9, 0, r_euler_to_dcm, r_euler_to_dcmf},
 
     {"quat_to_ypr", 4, 3, ANGLES3, 0, b_quat_to_ypr, b_quat_to_yprf},
     {"ypr_to_quat", 3, 4, QUAT4, 0, b_ypr_to_quat, b_ypr_to_quatf},
@@ -269,6 +275,22 @@ static double ref_error(enum kind kind, int nout, double pi, const double *in, c
               (in[0] == in[2] ? got[1] >= 0 && got[1] <= pi : fabs(got[1]) <= pi / 2)))
             e = INFINITY;
         return e;
+    case EULER_BACK: /* in: the sequence, then C; near the lock the first and third angles
+                      * are ill-conditioned: the middle one, the backward error, the lock rule */
+    {
+        qn_euler a;
+        qn_dcm B;
+        a.first = got[0], a.second = got[1], a.third = got[2];
+        B = qn_euler_to_dcm(a, seq_of(in));
+        e = fabs(got[1] - ref[1]);
+        for (i = 0; i < 9; i++)
+            e = fmax(e, fabs(B.m[i / 3][i % 3] - in[4 + i]));
+        if ((ref[2] == 0 && got[2] != 0) ||
+            !(got[0] > -pi && got[0] <= pi && got[2] > -pi && got[2] <= pi &&
+              (in[0] == in[2] ? got[1] >= 0 && got[1] <= pi : fabs(got[1]) <= pi / 2)))
+            e = INFINITY;
+        return e;
+    }
     case LOCK: /* see r_gimbal_locked */
         return got[0] == 1 && got[1] == 0 && got[2] == (ref[3] == 0) ? 0 : INFINITY;
     case ABS: /* no sign freedom (MRP, mrp_to_quat; gibbs_to_quat has w > 0) */
@@ -296,7 +318,7 @@ static double tolerance(enum kind kind, int is_float)
 {
     if (is_float)
         return 1e-6;
-    return kind == ANGLES3 || kind == EULER3 ? 2e-15 : kind == AXIS_ANGLE4 ? 2e-15 : 1e-15;
+    return kind == ANGLES3 || kind == EULER3 || kind == EULER_BACK ? 2e-15 : kind == AXIS_ANGLE4 ? 2e-15 : 1e-15;
 }
 
 static void test_reference_file(const char *dir, const ref_spec *spec)
