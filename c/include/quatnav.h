@@ -101,14 +101,16 @@ qn_quatf qn_dcm_to_quat_nearestf(qn_dcmf C);
 /* Yaw, pitch, roll [rad] to DCM: C = R1(roll) R2(pitch) R3(yaw) with
  *   R3(a) = [[c, s, 0], [-s, c, 0], [0, 0, 1]], R2(a) = [[c, 0, -s], [0, 1, 0], [s, 0, c]],
  *   R1(a) = [[1, 0, 0], [0, c, s], [0, -s, c]]  (c = cos a, s = sin a).
- * A non-finite angle gives an all-NaN matrix (also in qn_ypr_to_quat). */
+ * A non-finite angle gives an all-NaN matrix (also in qn_ypr_to_quat). The same
+ * code as qn_euler_to_dcm(ypr, "ZYX"). */
 qn_dcm qn_ypr_to_dcm(qn_ypr ypr);
 qn_dcmf qn_ypr_to_dcmf(qn_yprf ypr);
 
 /* DCM to yaw, pitch, roll, directly: the angles with qn_ypr_to_dcm(ypr) == C,
  * ranges and gimbal-lock rule as qn_quat_to_ypr. Near the lock, where single
  * angles are ill-conditioned in the entries of C, the result stays backward
- * stable: qn_ypr_to_dcm(result) reproduces C to rounding. */
+ * stable: qn_ypr_to_dcm(result) reproduces C to rounding. The same code as
+ * qn_dcm_to_euler(C, "ZYX"). */
 qn_ypr qn_dcm_to_ypr(qn_dcm C);
 qn_yprf qn_dcm_to_yprf(qn_dcmf C);
 

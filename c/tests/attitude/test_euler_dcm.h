@@ -21,7 +21,10 @@ static int QN_S(in_range)(EULER a, int proper)
            (proper ? a.second >= 0 && a.second <= pi : fabs(a.second) <= half_pi);
 }
 
-static int QN_S(all_nan_euler)(EULER e) { return isnan(e.first) && isnan(e.second) && isnan(e.third); }
+static int QN_S(all_nan_euler)(EULER e)
+{
+    return isnan(e.first) && isnan(e.second) && isnan(e.third);
+}
 
 /* C with the entries that rounding left about ulp-sized made exact zeros: the
  * exact lock of a matrix built from angles at the lock */
@@ -59,7 +62,8 @@ static void QN_S(test_euler_dcm)(void)
         C = QN_S(qn_quat_to_dcm)(q);
         r = QN_S(qn_dcm_to_ypr)(C);
         a = QN_S(qn_dcm_to_euler)(C, zyx);
-        CHECK(same_bits(&a.first, &r.yaw, sizeof r.yaw) && same_bits(&a.second, &r.pitch, sizeof r.pitch) &&
+        CHECK(same_bits(&a.first, &r.yaw, sizeof r.yaw) &&
+                  same_bits(&a.second, &r.pitch, sizeof r.pitch) &&
                   same_bits(&a.third, &r.roll, sizeof r.roll),
               "dcm_to_euler(C, ZYX) == dcm_to_ypr(C) bit for bit");
         {
@@ -70,19 +74,20 @@ static void QN_S(test_euler_dcm)(void)
             qn_euler_seq s = seqs[k];
             const int proper = s.axis[0] == s.axis[2];
             EULER b = QN_S(qn_quat_to_euler)(q, s);
-            DCM_T back;
+            DCM_T back, b_dcm;
             a = QN_S(qn_dcm_to_euler)(C, s);
             CHECK(QN_S(in_range)(a, proper), "dcm_to_euler: angles in range");
             back = QN_S(qn_euler_to_dcm)(a, s);
             worst_back = fmax(worst_back, QN_S(dcm_dist)(back, C));
-            worst_quat = fmax(worst_quat, QN_S(dcm_dist)(
-                                              back, QN_S(qn_quat_to_dcm)(QN_S(qn_euler_to_quat)(a, s))));
+            b_dcm = QN_S(qn_quat_to_dcm)(QN_S(qn_euler_to_quat)(a, s));
+            worst_quat = fmax(worst_quat, QN_S(dcm_dist)(back, b_dcm));
             if (!QN_S(qn_gimbal_locked)(q, s, (QN_REAL)0.1)) /* the angles are well-conditioned */
-                CHECK(QN_S(angle_gap)(a.first, b.first) <= 200 * TOL && fabs(a.second - b.second) <= 200 * TOL &&
+                CHECK(QN_S(angle_gap)(a.first, b.first) <= 200 * TOL &&
+                          fabs(a.second - b.second) <= 200 * TOL &&
                           QN_S(angle_gap)(a.third, b.third) <= 200 * TOL,
                       "dcm_to_euler(quat_to_dcm(q)) == quat_to_euler(q) away from the lock");
             {
-                /* any positive scale of C: every term scales by a power of it, atan2 does not see it */
+                /* 2 C: every term scales by a power of 2, which atan2 does not see */
                 DCM_T C2 = C;
                 EULER a2;
                 int i, j;
@@ -118,10 +123,12 @@ static void QN_S(test_euler_dcm)(void)
                 CHECK(QN_S(dcm_dist)(back, C) <= 8 * TOL, "near the lock: the angles reproduce C");
                 CHECK(QN_S(in_range)(a, proper), "near the lock: angles in range");
                 if (lock_eps[e] == 0) {
-                    CHECK(a.third == 0 && fabs(a.second - lock) <= 4 * TOL, "exact lock: third angle 0");
+                    CHECK(a.third == 0 && fabs(a.second - lock) <= 4 * TOL,
+                          "exact lock: third angle 0");
                 } else if (lock_eps[e] >= (sizeof(QN_REAL) == sizeof(double) ? 1e-6 : 1e-3)) {
                     /* far enough that the angles are still those they were built from */
-                    CHECK(QN_S(angle_gap)(a.first, 0.7) <= 1e-6 && QN_S(angle_gap)(a.third, -2.9) <= 1e-6,
+                    CHECK(QN_S(angle_gap)(a.first, 0.7) <= 1e-6 &&
+                              QN_S(angle_gap)(a.third, -2.9) <= 1e-6,
                           "near the lock: the first and third angles");
                 }
             }
@@ -131,15 +138,15 @@ static void QN_S(test_euler_dcm)(void)
             DCM_T C = QN_S(qn_euler_to_dcm)(QN_S(euler)(0.3, 0.2, 0.1), s), R = C;
             CHECK(!QN_S(all_nan_dcm)(C), "euler_to_dcm: finite");
             C.m[1][2] = NAN;
-            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(C, s)), "dcm_to_euler: NaN entry -> NaN");
+            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(C, s)), "dcm_to_euler: NaN entry");
             C.m[1][2] = (QN_REAL)INFINITY;
-            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(C, s)), "dcm_to_euler: inf entry -> NaN");
+            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(C, s)), "dcm_to_euler: inf entry");
             R.m[0][0] = -R.m[0][0];
             R.m[0][1] = -R.m[0][1];
             R.m[0][2] = -R.m[0][2];
-            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(R, s)), "dcm_to_euler: reflection -> NaN");
+            CHECK(QN_S(all_nan_euler)(QN_S(qn_dcm_to_euler)(R, s)), "dcm_to_euler: reflection");
             CHECK(QN_S(all_nan_dcm)(QN_S(qn_euler_to_dcm)(QN_S(euler)(0, 0, NAN), s)) &&
-                      QN_S(all_nan_dcm)(QN_S(qn_euler_to_dcm)(QN_S(euler)((QN_REAL)INFINITY, 0, 0), s)),
+                      QN_S(all_nan_dcm)(QN_S(qn_euler_to_dcm)(QN_S(euler)(INFINITY, 0, 0), s)),
                   "euler_to_dcm: non-finite angle -> NaN matrix");
         }
     }
@@ -150,13 +157,14 @@ static void QN_S(test_euler_dcm)(void)
               "invalid seq -> NaN");
     }
 
-    /* the batch functions: each element the single-value function's bits, in place too */
+    /* the batch functions: each element the single-value function's bits */
     {
         DCM_T Cs[7], back[7];
         EULER a[7], one;
         for (k = 0; k < 24; k++) {
             for (n = 0; n < 7; n++)
-                Cs[n] = QN_S(qn_euler_to_dcm)(QN_S(euler)(0.5 * n - 1.2, n == 3 ? QN_PI / 2 : 0.3 * n, 0.2), seqs[k]);
+                Cs[n] = QN_S(qn_euler_to_dcm)(
+                    QN_S(euler)(0.5 * n - 1.2, n == 3 ? QN_PI / 2 : 0.3 * n, 0.2), seqs[k]);
             Cs[5].m[0][0] = NAN;
             QN_S(qn_dcm_to_euler_n)(Cs, seqs[k], a, 7);
             QN_S(qn_euler_to_dcm_n)(a, seqs[k], back, 7);
