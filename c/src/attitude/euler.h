@@ -230,9 +230,11 @@ int QN_S(qn_gimbal_locked)(QN_QUAT q, qn_euler_seq seq, QN_REAL tol)
  * canonical sequence for the same angles when det P = +1 ((i, j, m) not
  * cyclic, as z-y-x) and for the negated angles when det P = -1 (flip), since
  * P^T R_{P a}(t) P = R_a(det(P) t) for the elementary rotations of quatnav.h.
- * A negated Tait-Bryan triple is still in range, so the sine terms change sign;
- * for proper Euler -(a, b, g) is the rotation (pi - a, b, pi - g) with the
- * middle angle in [0, pi], so the cosine terms do.
+ * Solving M for a negated Tait-Bryan triple, which is still in range, negates
+ * the sine terms of each atan2; for proper Euler -(a, b, g) is the rotation
+ * (pi - a, b, pi - g) with the middle angle in [0, pi], so the cosine terms of
+ * the outer angles change sign instead (and at the lock, where only a +- g is
+ * left, the sine term again).
  *
  * 3-2-1 (qn_ypr_to_dcm): row 0 of M is cos b [cos a, sin a] and -sin b, which
  * gives b and a; rows 1 and 2 contain
