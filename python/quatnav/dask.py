@@ -339,6 +339,9 @@ _EXAMPLE_KEYWORDS = {
     "quat_to_euler": "seq='XYZ', degrees=True",
     "euler_to_quat": "seq='zxz'",
     "gimbal_locked": "seq='ZYX', tol=0.5",
+    # DCM and Euler angles of any sequence
+    "dcm_to_euler": "seq='zyz', degrees=True",
+    "euler_to_dcm": "seq='XYZ'",
 }
 # mean takes an axis of samples where its gufunc has a series core: written out below.
 _BY_HAND = {"mean"}
