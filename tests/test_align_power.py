@@ -118,7 +118,8 @@ def test_align_one_pair_is_rotation_between(rng: np.random.Generator) -> None:
     for _ in range(50):
         r, b = rng.standard_normal(3), rng.standard_normal(3) * 4
         got = qn.align([r], [b])
-        assert reference_angle(got, qn.rotation_between(r, b)) <= 4e-16
+        # align normalizes the pair first: a few roundings apart, as every other path
+        assert reference_angle(got, qn.rotation_between(r, b)) <= K * eps(np.float64)
         scipy, _ = Rotation.align_vectors(unit(r)[None], unit(b)[None])
         assert reference_angle(got, scipy.as_quat()) <= 1e-14
     # exactly antiparallel: the same 180-degree rotation, bit for bit

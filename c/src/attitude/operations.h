@@ -204,15 +204,33 @@ QN_QUAT QN_S(qn_power)(QN_QUAT q, QN_REAL t)
     return QN_S(qn_slerp)(identity, QN_S(canonical_sign)(q), t);
 }
 
-/* a b - c d within 2 ulp: Kahan's algorithm with fma (Jeannerod, Louvet, Muller 2013,
- * "Further analysis of Kahan's algorithm for the accurate computation of 2x2
- * determinants", Math. Comp. 82(284)), so that the cross product of nearly parallel or
- * antiparallel vectors keeps its digits */
+/* x y exactly, as p + e with p = x y rounded: Dekker's product with Veltkamp's splitting
+ * (T. J. Dekker, "A floating-point technique for extending the available precision",
+ * Numer. Math. 18, 1971). No fma: a C library's fma() need not round once (MinGW-w64's
+ * does not), and this gives the same bits on every IEEE platform. */
+static void QN_S(two_product)(QN_REAL x, QN_REAL y, QN_REAL *p, QN_REAL *e)
+{
+    const QN_REAL split = QN_IS_FLOAT ? 4097 : 134217729; /* 2^ceil(digits / 2) + 1 */
+    QN_REAL t, xh, xl, yh, yl;
+    *p = x * y;
+    t = split * x;
+    xh = t - (t - x);
+    xl = x - xh;
+    t = split * y;
+    yh = t - (t - y);
+    yl = y - yh;
+    *e = ((xh * yh - *p) + xh * yl + xl * yh) + xl * yl;
+}
+
+/* a b - c d within 2 ulp from the exact products, so that the cross product of nearly
+ * parallel or antiparallel vectors keeps its digits (where a b and c d nearly cancel,
+ * their difference is exact) */
 static QN_REAL QN_S(diff_of_products)(QN_REAL a, QN_REAL b, QN_REAL c, QN_REAL d)
 {
-    QN_REAL cd = c * d;
-    QN_REAL err = QN_M(fma)(-c, d, cd); /* exactly cd - c d */
-    return QN_M(fma)(a, b, -cd) + err;
+    QN_REAL ab, ab_err, cd, cd_err;
+    QN_S(two_product)(a, b, &ab, &ab_err);
+    QN_S(two_product)(c, d, &cd, &cd_err);
+    return (ab - cd) + (ab_err - cd_err);
 }
 
 /*
