@@ -136,7 +136,7 @@ $(BUILD)/test_threads_tsan: $(THREADS_TEST) $(BUILD)/attitude_tsan.o
 	    -lm -pthread -o $@
 
 # at -O0: it includes the whole core (to reach its static functions), which the sanitizers
-# make 2.5 minutes of a core to compile at -O1 and 1 at -O0; the test itself runs 3 s
+# make 2.5 minutes of a core to compile at -O1 and 1 at -O0; the test itself runs 5 s
 $(BUILD)/test_elementary: c/tests/simd/test_elementary.c $(wildcard c/tests/*.h c/tests/*/*.h) $(CORE_SRC) $(CORE_HDR)
 	@mkdir -p $(BUILD)
 	$(CC) $(CSTRICT) $(CSAN:-O1=-O0) -Ic/include c/tests/simd/test_elementary.c -lm -o $@

@@ -6,13 +6,18 @@
  * beyond the Cody-Waite reduction; path as argv[1]) and against the C
  * library's long double functions over random inputs of their whole ranges
  * (sin and cos only where that library reduces their argument right: not
- * MinGW-w64's); C99's special values. The core is included whole (not
- * linked), to reach its static functions. Built with -std=c99 -pedantic under
+ * MinGW-w64's); C99's special values. The software FMA of the one-lane
+ * backend (c/src/simd/soft_fma.h) bit for bit against the FMA instruction (or
+ * a C library's fma() that rounds once), and the one-lane backend's two builds
+ * against each other. The core is included whole (not linked), to reach its
+ * static functions. Built with -std=c99 -pedantic under
  * ASan and UBSan by `make test-c`. argv[2], when given: the random inputs of
  * each of the sweeps' four rounds, at most 65536 (the default); the emulated
  * builds (qemu) take fewer.
  */
 #include "../../src/attitude/attitude.c"
+/* where the compiler makes fma() the instruction, the core does not include it */
+#include "../../src/simd/soft_fma.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,11 +44,12 @@ typedef struct {
     int (*runs)(void);
 } isa;
 
-/* Whether the C library's fma() and fmaf() round once, as C99 asks; the one-lane backend
- * without the FMA instruction calls them. MinGW-w64's do not (its fma() rounds the product
- * to 64 bits first, and its fmaf() is wrong in cancellations): there that build gives other
- * bits and is not tested (it serves only CPUs without FMA). volatile: GCC would fold the
- * calls at compile time. */
+static int always(void) { return 1; }
+
+/* Whether the C library's fma() and fmaf() round once, as C99 asks: the reference of the
+ * software FMA (c/src/simd/soft_fma.h) on a CPU without the instruction. MinGW-w64's do
+ * not (its fma() rounds the product to 64 bits first, and its fmaf() is wrong in
+ * cancellations). volatile: GCC would fold the calls at compile time. */
 static int libm_fma_right(void)
 {
     volatile double a = 1 + 0x1p-52, b = 1 - 0x1p-52, c = -1;
@@ -101,7 +107,7 @@ LANE_FUNCTIONS(avx2, "avx2,fma", _mm256, __m256)
     {NAME, W, WF, lanes_atan2_##ISA, lanes_atan2f_##ISA, lanes_sincos_##ISA, lanes_sincosf_##ISA, \
      RUNS}
 #define X86_LIST                                                                               \
-    ONE_LANE("one lane", _1, libm_fma_right),                                                  \
+    ONE_LANE("one lane", _1, always),                                                  \
         ONE_LANE("one lane, fma", _1fma, qn_have_fma), ISA("avx2+fma", avx2, 4, 8, qn_have_avx2)
 #if defined(QN_SIMD_AVX512)
 LANE_FUNCTIONS(avx512, "avx512f,avx512dq,avx2,fma", _mm512, __m512)
@@ -110,7 +116,6 @@ LANE_FUNCTIONS(avx512, "avx512f,avx512dq,avx2,fma", _mm512, __m512)
 #define ISA_LIST {X86_LIST}
 #endif
 #elif defined(QN_SIMD_NEON)
-static int always(void) { return 1; }
 static void atan2_lanes(const double *y, const double *x, double *r)
 {
     vst1q_f64(r, atan2_neon(vld1q_f64(y), vld1q_f64(x)));
@@ -134,10 +139,10 @@ static void sincos_lanesf(const float *x, float *s, float *c)
     vst1q_f32(c, vc);
 }
 #define ISA_LIST                                                                               \
-    {ONE_LANE("one lane", _1, libm_fma_right),                                                 \
+    {ONE_LANE("one lane", _1, always),                                                 \
      {"neon", 2, 4, atan2_lanes, atan2_lanesf, sincos_lanes, sincos_lanesf, always}}
 #else
-#define ISA_LIST {ONE_LANE("one lane", _1, libm_fma_right)}
+#define ISA_LIST {ONE_LANE("one lane", _1, always)}
 #endif
 
 /* ulp of the exact value v in a format of `mant` bits and least exponent `emin` */
@@ -324,7 +329,7 @@ static int trig_ld_right(void)
            ulps_ld(0.5232147853951389, cosl(probe_1e22), 0) < 1;
 }
 
-static void test_sweeps(void)
+static void test_sweeps(int n)
 {
     static double y[SWEEP], x[SWEEP], r[SWEEP], s[SWEEP], c[SWEEP];
     static float yf[SWEEP], xf[SWEEP], rf[SWEEP], sf[SWEEP], cf[SWEEP];
@@ -332,30 +337,30 @@ static void test_sweeps(void)
     int round, i, trig_ld = trig_ld_right();
     for (round = 0; round < 4; round++) {
         /* atan2: the whole range, then ratios within 2^+-8 (every reduction interval) */
-        for (i = 0; i < sweep; i++) {
+        for (i = 0; i < n; i++) {
             y[i] = round < 2 ? wide(-1074, 1023) : wide(-8, 8);
             x[i] = round < 2 ? wide(-1074, 1023) : wide(-8, 8);
             yf[i] = (float)(round < 2 ? wide(-149, 127) : wide(-8, 8));
             xf[i] = (float)(round < 2 ? wide(-149, 127) : wide(-8, 8));
         }
-        eval_atan2(y, x, r, sweep);
-        eval_atan2f(yf, xf, rf, sweep);
-        for (i = 0; i < sweep; i++) {
+        eval_atan2(y, x, r, n);
+        eval_atan2f(yf, xf, rf, n);
+        for (i = 0; i < n; i++) {
             note(&wa, ulps_ld(r[i], atan2l(y[i], x[i]), 0), y[i], x[i]);
             note(&waf, ulps_ld(rf[i], atan2l(yf[i], xf[i]), 1), yf[i], xf[i]);
         }
         if (!trig_ld)
             continue;
         /* sin, cos: within a few turns, up to the Cody-Waite reduction's limit, everywhere */
-        for (i = 0; i < sweep; i++) {
+        for (i = 0; i < n; i++) {
             x[i] = round == 0 ? wide(-3, 2) : round == 1 ? wide(-30, 20) : wide(-1074, 1023);
             xf[i] = (float)(round == 0   ? wide(-3, 2)
                             : round == 1 ? wide(-30, 16)
                                          : wide(-149, 127));
         }
-        eval_sincos(x, s, c, sweep);
-        eval_sincosf(xf, sf, cf, sweep);
-        for (i = 0; i < sweep; i++) {
+        eval_sincos(x, s, c, n);
+        eval_sincosf(xf, sf, cf, n);
+        for (i = 0; i < n; i++) {
             note(&ws, ulps_ld(s[i], sinl(x[i]), 0), x[i], 0);
             note(&ws, ulps_ld(c[i], cosl(x[i]), 0), x[i], 1);
             note(&wsf, ulps_ld(sf[i], sinl(xf[i]), 1), xf[i], 0);
@@ -364,7 +369,7 @@ static void test_sweeps(void)
     }
     printf("atan2 vs long double, %d pairs: %.3f ulp (double, at %.17g, %.17g), "
            "%.3f ulp (float, at %.9g, %.9g)\n",
-           4 * sweep, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
+           4 * n, wa.worst, wa.at[0], wa.at[1], waf.worst, waf.at[0], waf.at[1]);
     CHECK(wa.worst <= ATAN2_ULP && waf.worst <= ATAN2F_ULP, "atan2 within its ulp, sweep");
     if (!trig_ld) {
         printf("sin, cos vs long double: not run, the C library's sinl(1e22) = %.17g and "
@@ -374,7 +379,7 @@ static void test_sweeps(void)
     }
     printf("sin, cos vs long double, %d inputs: %.3f ulp (double, %s at %.17g), "
            "%.3f ulp (float, %s at %.9g)\n",
-           4 * sweep, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
+           4 * n, ws.worst, ws.at[1] ? "cos" : "sin", ws.at[0], wsf.worst,
            wsf.at[1] ? "cos" : "sin", wsf.at[0]);
     CHECK(ws.worst <= SINCOS_ULP && wsf.worst <= SINCOSF_ULP,
           "sin, cos within their ulp, sweep");
@@ -423,17 +428,173 @@ static void test_special_values(void)
     CHECK(ok, "sin, cos: +-0, infinities, NaN as C99 (bit for bit)");
 }
 
+/* ---- the software FMA (c/src/simd/soft_fma.h), bit for bit -------------- */
+
+/* the reference: the FMA instruction where the CPU has it, else the C library's fma() and
+ * fmaf() where they round once (fma_reference() says which, or 0 for none) */
 #if defined(QN_SIMD_AVX2)
-/* The two builds of the one-lane backend, by the C library's fma() and by the FMA
- * instruction, give the same bits (where fma() is correctly rounded, whichever way the C
- * library computes it), over inputs of the whole range. */
+__attribute__((target("fma"))) static double fma_instruction(double a, double b, double c)
+{
+    return __builtin_fma(a, b, c);
+}
+__attribute__((target("fma"))) static float fma_instructionf(float a, float b, float c)
+{
+    return __builtin_fmaf(a, b, c);
+}
+#define FMA_INSTRUCTION_RUNS qn_have_fma()
+#else
+#define fma_instruction fma
+#define fma_instructionf fmaf
+#define FMA_INSTRUCTION_RUNS 0
+#endif
+static const char *fma_reference(void)
+{
+    return FMA_INSTRUCTION_RUNS ? "the FMA instruction"
+           : libm_fma_right()   ? "the C library's fma()"
+                                : 0;
+}
+static double reference_fma(double a, double b, double c)
+{
+    return FMA_INSTRUCTION_RUNS ? fma_instruction(a, b, c) : fma(a, b, c);
+}
+static float reference_fmaf(float a, float b, float c)
+{
+    return FMA_INSTRUCTION_RUNS ? fma_instructionf(a, b, c) : fmaf(a, b, c);
+}
+
+/* a random real of exponent e (clamped to the format's range: subnormal below emin once
+ * rounded to the format) and `digits` significand bits: uniform, or (one time in two) cut
+ * to a random number of top bits, or those all ones, for exact products, ties and carries */
+static double random_real(int e, int digits, int emin, int emax)
+{
+    unsigned long long frac = next_random() & ((1ULL << (digits - 1)) - 1);
+    int keep = (int)(next_random() % (unsigned)digits), kind = (int)(next_random() % 4);
+    if (kind >= 2)
+        frac &= ~((1ULL << (digits - 1 - keep)) - 1);
+    if (kind == 3)
+        frac |= ((1ULL << keep) - 1) << (digits - 1 - keep);
+    e = e < emin - digits + 1 ? emin - digits + 1 : e > emax ? emax : e;
+    return ldexp(((double)frac / (double)(1ULL << (digits - 1)) + 1) *
+                     (next_random() & 1 ? -1 : 1),
+                 e);
+}
+
+static int same_fma(double got, double want)
+{
+    return (isnan(got) && isnan(want)) || memcmp(&got, &want, sizeof got) == 0;
+}
+
+/* n random triples of one format (digits, emin, emax) through the software FMA and the
+ * reference: products of exponents over the whole range, at the subnormal boundary, at the
+ * largest finite and in the middle; addends of exponents within 3 of the product's
+ * (cancellation) or within 3 times the format's digits (overlap, far apart), or one time
+ * in eight the rounded product negated, or moved by one ulp (cancellation to the last
+ * bits, exact where the product is). counts: the triples whose reference is an exact
+ * cancellation, subnormal, infinite, and those that differ. */
+static void sweep_fma(int n, int digits, int emin, int emax, int is_float, int counts[4])
+{
+    int i, least = emin - digits + 1;
+    for (i = 0; i < n; i++) {
+        int pe, ea, lo, hi;
+        double a, b, c, got, want;
+        switch (i % 4) {
+        case 0:
+            pe = 2 * least + (int)(next_random() % (unsigned)(2 * (emax - least) + 1));
+            break;
+        case 1:
+            pe = least - 8 + (int)(next_random() % (unsigned)(digits + 16));
+            break;
+        case 2:
+            pe = emax - 4 + (int)(next_random() % 8);
+            break;
+        default:
+            pe = -40 + (int)(next_random() % 80);
+            break;
+        }
+        lo = pe - emax > least ? pe - emax : least;
+        hi = pe - least < emax ? pe - least : emax;
+        ea = lo + (int)(next_random() % (unsigned)(hi - lo + 1));
+        a = random_real(ea, digits, emin, emax);
+        b = random_real(pe - ea, digits, emin, emax);
+        if (is_float)
+            a = (float)a, b = (float)b;
+        if (next_random() % 8 == 0) {
+            c = is_float ? (double)-(float)(a * b) : -(a * b);
+            if (next_random() & 1)
+                c = is_float ? nextafterf((float)c, next_random() & 1 ? INFINITY : -INFINITY)
+                             : nextafter(c, next_random() & 1 ? INFINITY : -INFINITY);
+        } else {
+            int spread = next_random() & 1 ? 3 : 3 * digits;
+            c = random_real(pe + (int)(next_random() % (unsigned)(2 * spread + 1)) - spread,
+                            digits, emin, emax);
+            if (is_float)
+                c = (float)c;
+        }
+        if (is_float) {
+            got = qn_soft_fmaf((float)a, (float)b, (float)c);
+            want = reference_fmaf((float)a, (float)b, (float)c);
+        } else {
+            got = qn_soft_fma(a, b, c);
+            want = reference_fma(a, b, c);
+        }
+        if (!same_fma(got, want) && counts[3]++ < 5)
+            fprintf(stderr, "  fma%s(%a, %a, %a) = %a, expected %a\n", is_float ? "f" : "", a,
+                    b, c, got, want);
+        counts[0] += want == 0 && a * b != 0;
+        counts[1] += want != 0 && fabs(want) < (is_float ? FLT_MIN : DBL_MIN);
+        counts[2] += isinf(want) != 0;
+    }
+}
+
+static void test_soft_fma(void)
+{
+    static const double sp[] = {0.0,     -0.0,         1.0,          -1.0,     INFINITY,
+                                -INFINITY, NAN,        DBL_MIN,      4.9e-324, DBL_MAX,
+                                -DBL_MAX, 1 + 0x1p-52, 1 - 0x1p-53, 0x1p-537, -0x1p-512,
+                                3.0,     0.1,          -0x1.8p-1022, 0x1p1023};
+    static const float spf[] = {0.0f,     -0.0f,           1.0f,           -1.0f,    INFINITY,
+                                -INFINITY, NAN,            FLT_MIN,        1e-45f,   FLT_MAX,
+                                -FLT_MAX, 1 + 0x1p-23f,    1 - 0x1p-24f,   0x1p-75f, -0x1p-63f,
+                                3.0f,     0.1f,            -0x1.8p-126f,   0x1p127f};
+    enum { NS = sizeof sp / sizeof sp[0] };
+    int i, j, k, ok = 1, okf = 1, counts[4] = {0, 0, 0, 0}, countsf[4] = {0, 0, 0, 0};
+    const char *ref = fma_reference();
+    if (!ref) {
+        printf("soft fma: not compared, as this CPU has no FMA instruction and the C "
+               "library's fma() or fmaf() rounds twice\n");
+        return;
+    }
+    for (i = 0; i < NS; i++)
+        for (j = 0; j < NS; j++)
+            for (k = 0; k < NS; k++) {
+                ok &= same_fma(qn_soft_fma(sp[i], sp[j], sp[k]),
+                               reference_fma(sp[i], sp[j], sp[k]));
+                okf &= same_fma(qn_soft_fmaf(spf[i], spf[j], spf[k]),
+                                reference_fmaf(spf[i], spf[j], spf[k]));
+            }
+    /* the probes of libm_fma_right: a product's last bits, a cancellation */
+    ok &= same_fma(qn_soft_fma(1 + 0x1p-52, 1 - 0x1p-52, -1), -0x1p-104);
+    okf &= same_fma(qn_soft_fmaf(-0x1.59ea7p+0f, -0x1.bc3b26p+0f, -0x1.2c2142p+1f),
+                    0x1.504e5p-23f);
+    CHECK(ok && okf, "soft fma: zeros and their signs, infinities, NaN, boundaries as the "
+                     "reference (bit for bit)");
+    sweep_fma(16 * sweep, 53, -1022, 1023, 0, counts);
+    sweep_fma(16 * sweep, 24, -126, 127, 1, countsf);
+    printf("soft fma vs %s, %d triples each: %d (double), %d (float) differ; they have "
+           "%d, %d exact cancellations, %d, %d subnormal results, %d, %d overflows\n",
+           ref, 16 * sweep, counts[3], countsf[3], counts[0], countsf[0], counts[1], countsf[1],
+           counts[2], countsf[2]);
+    CHECK(counts[3] == 0 && countsf[3] == 0,
+          "soft fma: the bits of the reference over random triples (double, float)");
+}
+
+#if defined(QN_SIMD_AVX2)
+/* The two builds of the one-lane backend, by the software FMA and by the FMA instruction,
+ * give the same bits, over inputs of the whole range. */
 static void test_one_lane_builds(void)
 {
     int i, same_bits = 1;
-    if (!libm_fma_right())
-        printf("one lane: the builds by fma() and by the FMA instruction not compared (the C "
-               "library's fma() or fmaf() rounds twice)\n");
-    for (i = 0; i < 4 * sweep && qn_have_fma() && libm_fma_right(); i++) {
+    for (i = 0; i < 2 * sweep && qn_have_fma(); i++) {
         double y = wide(-1074, 1023), x = i % 2 ? wide(-1074, 1023) : wide(-8, 8), s[2], c[2];
         float yf = (float)wide(-149, 127), xf = (float)wide(-8, 8), sf[2], cf[2];
         double r[2] = {atan2_1(y, x), atan2_1fma(y, x)};
@@ -445,10 +606,12 @@ static void test_one_lane_builds(void)
                      SAME_BITS(sf) && SAME_BITS(cf);
 #undef SAME_BITS
     }
-    CHECK(same_bits, "one lane: fma() and the FMA instruction give the same bits");
+    CHECK(same_bits, "one lane: the software FMA and the FMA instruction give the same bits");
 }
+#define ONE_LANE_BUILDS_COMPARED qn_have_fma()
 #else
 static void test_one_lane_builds(void) {}
+#define ONE_LANE_BUILDS_COMPARED 0
 #endif
 
 int main(int argc, char **argv)
@@ -467,18 +630,21 @@ int main(int argc, char **argv)
     for (k = 0; k < sizeof isas / sizeof isas[0]; k++) {
         v = &isas[k];
         if (!v->runs()) {
-            printf("test_elementary: %s; the functions of %s are not tested here\n",
-                   v->runs == libm_fma_right ? "the C library's fma() or fmaf() rounds twice"
-                                             : "this CPU lacks them",
+            printf("test_elementary: this CPU lacks them; the functions of %s are not tested "
+                   "here\n",
                    v->name);
             continue;
         }
         printf("backend: %s\n", v->name);
         test_special_values();
-        test_sweeps();
+        /* the one-lane build by the software FMA, slow under the sanitizers, on fewer
+         * inputs where test_one_lane_builds compares its bits with the FMA build's */
+        test_sweeps(v->atan2 == one_atan2_1 && ONE_LANE_BUILDS_COMPARED ? (sweep + 7) / 8
+                                                                        : sweep);
         if (argc > 1)
             test_mpmath(argv[1]);
     }
+    test_soft_fma();
     test_one_lane_builds();
     printf("%d passed, %d failed\n", checks - failures, failures);
     return failures != 0;
