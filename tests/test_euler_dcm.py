@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from helpers import DTYPES, eps
 from scipy.spatial.transform import Rotation
+from test_euler import SEQS
 from test_reference import (
     PI_TEXT,
     TOL_ANGLE,
@@ -32,15 +33,6 @@ from test_reference import (
 )
 
 import quatnav as qn
-
-SEQS = [
-    "".join(c.upper() if intrinsic else c for c in (a, b, c3))
-    for intrinsic in (True, False)
-    for a in "xyz"
-    for b in "xyz"
-    for c3 in "xyz"
-    if a != b and b != c3
-]
 
 
 def is_proper(seq: str) -> bool:
