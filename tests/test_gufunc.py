@@ -847,7 +847,10 @@ def test_direct_call_is_the_ufuncs_call(name: str, dtype: type, rng: np.random.G
     g = DIRECT[name]
     for args in one_element_inputs(g, dtype, rng):
         expected = as_tuple(g.ufunc(*args))
-        for got in (as_tuple(g(*args)), as_tuple(g(*args, out=None))):
+        calls = [as_tuple(g(*args))]
+        if g.nout == 1:  # numpy takes out=None for one output only
+            calls.append(as_tuple(g(*args, out=None)))
+        for got in calls:
             assert [type(r) for r in got] == [type(r) for r in expected]
             for r, e in zip(got, expected, strict=True):
                 assert r.dtype == e.dtype and r.shape == e.shape
@@ -855,7 +858,8 @@ def test_direct_call_is_the_ufuncs_call(name: str, dtype: type, rng: np.random.G
 
 
 def test_calls_the_direct_path_leaves_to_the_ufunc() -> None:
-    """Lists, leading axes, mixed dtypes, given outputs and bad shapes: numpy's own rules."""
+    """Lists, leading axes, mixed dtypes, given outputs, out=None for two outputs and bad
+    shapes: numpy's own rules."""
     q = np.array([0.1, 0.2, 0.3, 0.9])
     expected = _ext.quat_to_ypr.ufunc(q)
     np.testing.assert_array_equal(_ext.quat_to_ypr(q.tolist()), expected)
@@ -868,3 +872,6 @@ def test_calls_the_direct_path_leaves_to_the_ufunc() -> None:
     np.testing.assert_array_equal(mixed, _ext.to_body.ufunc(q.astype(np.float32), np.ones(3)))
     with pytest.raises(ValueError):
         _ext.quat_to_ypr(np.ones(3))
+    for g in (_ext.quat_to_axis_angle, _ext.quat_to_axis_angle.ufunc):
+        with pytest.raises(TypeError, match="tuple"):
+            g(q, out=None)

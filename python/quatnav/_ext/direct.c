@@ -85,9 +85,9 @@ static PyObject *direct_call(PyObject *self, PyObject *const *args, size_t nargs
     npy_intp steps[MAX_ARGS + MAX_ARGS * MAX_CORE];
     int k, i, j, s;
     PyObject *r;
-    /* the wrappers in quatnav pass out=None */
+    /* the wrappers in quatnav pass out=None, which numpy takes for one output only */
     const int no_out = kwnames == NULL ||
-                       (PyTuple_GET_SIZE(kwnames) == 1 &&
+                       (d->nargs - d->nin == 1 && PyTuple_GET_SIZE(kwnames) == 1 &&
                         PyTuple_GET_ITEM(kwnames, 0) == out_kwname && args[nargs] == Py_None);
     if (nargs != d->nin || !no_out || !one_element(d, args) || (k = loop_of(d, args)) < 0)
         return PyObject_Vectorcall(d->ufunc, args, nargsf, kwnames);
